@@ -1,0 +1,30 @@
+# The 40-grain bed of sheikh2015.yaml with the other reading of the radius: r = 1.15 mm (2.3 mm diameter).
+# The grain mass stays 6.74 mg as printed. SI units throughout; see README (ambiguity 1).
+run:
+  duration: 2.0          # s, measurement window
+  settle: 0.5            # s, not in the summaries
+  dt: auto               # 1/100 of the grain–base Hertz contact time at 0.54 m/s (~0.42 µs)
+  seed: 2015
+  gravity: 9.81
+cell:
+  radius: 9.0e-3         # 18 mm diameter
+grains:
+  count: 40
+  radius: 1.15e-3
+  mass: 6.74e-6
+  initial_speed: 0.3
+contacts:                # Kuwabara–Kono, damping calibrated to the paper's restitutions at v_b
+  grain_grain: {type: kuwabara_kono, stiffness: 1.47e7, restitution: 0.68, reference_velocity: 0.54}
+  grain_wall:  {type: kuwabara_kono, stiffness: 1.47e7, restitution: 0.74, reference_velocity: 0.54}
+  grain_base:  {type: kuwabara_kono, stiffness: 1.47e7, restitution: 0.71, reference_velocity: 0.54}
+integrator:
+  type: velocity_verlet
+driver:
+  type: sine
+  frequency: 100.0       # Hz
+  rms_velocity: 0.54     # m/s; amplitude a = sqrt(2) v_b / omega
+  phase: 0.0
+diagnostics: []
+output:
+  path: sheikh2015_r115.nc
+  interval: 1.0e-3       # s between frames

@@ -1,0 +1,63 @@
+"""granflow: a pluggable discrete-element framework for vibrated granular beds.
+
+Public API: ``load_config``, ``Simulation``, ``run``, ``impact``, ``calibrate``, ``hookimpl``.
+"""
+from granflow._version import __version__
+from granflow.hookspecs import hookimpl
+
+
+def impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None, **parameters):
+    """Integrate one head-on collision; see ``granflow.contact.impact.impact``.
+
+    ``law`` is a ContactLaw instance, or a registered name/class with its ``parameters`` given
+    as keywords (``impact(law="hertz", velocity=0.54, effective_mass=6.74e-6, stiffness=1.47e7)``).
+    """
+    from granflow.contact.impact import impact as _impact
+
+    return _impact(_law_instance(law, parameters), velocity, effective_mass, integrator=integrator, dt=dt)
+
+
+def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_verlet", **parameters):
+    """The damping giving ``restitution`` at ``velocity``; see ``granflow.contact.calibration``."""
+    from granflow.contact.calibration import calibrate as _calibrate
+
+    return _calibrate(law, restitution, velocity, effective_mass, integrator=integrator, **parameters)
+
+
+def load_config(path, overrides=()):
+    """Read, override (``"dotted.key=value"`` strings) and validate a YAML config file."""
+    from granflow.config import load_config as _load
+
+    return _load(path, overrides)
+
+
+def run(config, output=None, progress=None):
+    """Run a config (a path or a loaded Config) and return its summary dict."""
+    from granflow.simulation import Simulation
+
+    if not hasattr(config, "run"):
+        config = load_config(config)
+    return Simulation(config).run(output=output, progress=progress)
+
+
+def __getattr__(name):
+    if name == "Simulation":
+        from granflow.simulation import Simulation
+
+        return Simulation
+    raise AttributeError(f"module 'granflow' has no attribute {name!r}")
+
+
+def _law_instance(law, parameters):
+    from granflow.contact import ContactLaw
+
+    if isinstance(law, ContactLaw):
+        return law.with_parameters(**parameters) if parameters else law
+    if isinstance(law, str):
+        from granflow.registry import get_registry
+
+        law = get_registry().get("contact_law", law)
+    return law(**parameters)
+
+
+__all__ = ["__version__", "hookimpl", "impact", "calibrate", "load_config", "run", "Simulation"]

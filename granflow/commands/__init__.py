@@ -1,0 +1,1 @@
+"""One module per ``granflow`` subcommand (``add_arguments(parser)`` and ``main(args)``)."""

@@ -1,0 +1,197 @@
+"""The config schema: one frozen attrs class per YAML section (SI units throughout)."""
+import attrs
+
+from granflow.config.fields import (choice, component, component_list, construct, join, number, section,
+                                    structure, text, unstructure_fields)
+from granflow.errors import ConfigError
+
+PAIR_TYPES = ("grain_grain", "grain_wall", "grain_base")
+
+
+@attrs.frozen
+class RunSection:
+    """``run``: durations, time step, seed, gravity, backend and numerical guard."""
+
+    duration: float = number(doc="measurement window after settling, s", minimum=0, exclusive_minimum=True)
+    seed: int = number(doc="random seed (insertion and initial velocities)", integer=True, minimum=0)
+    settle: float = number(0.0, doc="settling time before the measurement, s (not in the summaries)", minimum=0)
+    dt: object = number("auto", doc="time step in s, or 'auto' (t_c/100 of the stiffest pair type)",
+                        minimum=0, exclusive_minimum=True, keyword="auto")
+    gravity: float = number(9.81, doc="gravitational acceleration (down), m s-2", minimum=0)
+    backend: str = choice(("numpy",), "numpy", doc="step-loop implementation")
+    max_overlap: float = number(0.05, doc="largest allowed overlap as a share of the grain radius",
+                                minimum=0, maximum=1, exclusive_minimum=True)
+    skin: float = number(0.2, doc="neighbour-list skin as a share of the grain radius",
+                         minimum=0, exclusive_minimum=True)
+
+
+@attrs.frozen
+class CellSection:
+    """``cell``: a vertical cylinder with a moving flat base, a side wall and an open top."""
+
+    radius: float = number(doc="cylinder radius, m", minimum=0, exclusive_minimum=True)
+    side_wall: bool = attrs.field(default=True, metadata={"parse": lambda v, p: _boolean(v, p),
+                                                          "doc": "whether the cylindrical side wall exists"})
+    base: bool = attrs.field(default=True, metadata={"parse": lambda v, p: _boolean(v, p),
+                                                     "doc": "whether the base exists (off: free grains)"})
+
+
+@attrs.frozen
+class GrainsSection:
+    """``grains``: a monodisperse population inserted at random without overlap."""
+
+    count: int = number(doc="number of grains", integer=True, minimum=1)
+    radius: float = number(doc="grain radius, m", minimum=0, exclusive_minimum=True)
+    mass: float = number(doc="grain mass, kg", minimum=0, exclusive_minimum=True)
+    initial_speed: float = number(0.1, doc="RMS speed of the random initial velocities, m s-1", minimum=0)
+    packing: float = number(0.2, doc="solid fraction of the column the grains are inserted into",
+                            minimum=0, maximum=0.4, exclusive_minimum=True)
+
+
+@attrs.frozen
+class PairContact:
+    """One pair type: a contact law, with its damping given or calibrated from a restitution."""
+
+    law: object
+    restitution: float = None
+    reference_velocity: float = None
+    calibrated: bool = False
+
+    def to_dict(self):
+        data = {"type": self.law.name, **unstructure_fields(self.law)}
+        if self.calibrated:
+            del data[self.law.damping_parameter]
+        for key in ("restitution", "reference_velocity"):
+            if getattr(self, key) is not None:
+                data[key] = getattr(self, key)
+        return data
+
+
+@attrs.frozen
+class OutputSection:
+    """``output``: where and how often frames are written."""
+
+    path: str = text("granflow.nc", doc="output file (overridden by the CLI's -o)")
+    interval: float = number(1e-3, doc="time between output frames (and flushes), s", minimum=0,
+                             exclusive_minimum=True)
+    format: str = text("netcdf", doc="writer component name")
+
+
+@attrs.frozen
+class Config:
+    """A whole validated run configuration."""
+
+    run: RunSection
+    cell: CellSection
+    grains: GrainsSection
+    contacts: dict
+    driver: object
+    integrator: object
+    diagnostics: tuple
+    output: OutputSection
+
+    def effective_mass(self, pair):
+        """m_eff of a pair type in kg: m/2 between equal grains, m against a wall or the base."""
+        return self.grains.mass / 2.0 if pair == "grain_grain" else self.grains.mass
+
+    def to_dict(self):
+        """The resolved config as plain data (defaults filled; calibrated damping not included)."""
+        from granflow.config.fields import unstructure
+
+        return {"run": unstructure(self.run), "cell": unstructure(self.cell), "grains": unstructure(self.grains),
+                "contacts": {pair: self.contacts[pair].to_dict() for pair in PAIR_TYPES},
+                "integrator": unstructure(self.integrator), "driver": unstructure(self.driver),
+                "diagnostics": unstructure(self.diagnostics), "output": unstructure(self.output)}
+
+
+@attrs.frozen
+class _TopLevel:
+    """Key check and parsing of the generic sections; contacts need the grain mass first."""
+
+    run: RunSection = section(RunSection, doc="run control", required=True)
+    cell: CellSection = section(CellSection, doc="the cell", required=True)
+    grains: GrainsSection = section(GrainsSection, doc="the grains", required=True)
+    contacts: dict = attrs.field(metadata={"doc": "contact laws per pair type"})
+    driver: object = component("driver", doc="base motion")
+    integrator: object = component("integrator", default=None, doc="time integrator")
+    diagnostics: tuple = component_list("diagnostic", doc="diagnostics")
+    output: OutputSection = section(OutputSection, doc="output")
+
+
+def config_from_dict(data):
+    """A validated Config from the plain data of a YAML file (overrides already applied)."""
+    from granflow.config.fields import build_component
+
+    if not isinstance(data, dict):
+        raise ConfigError("", f"the config must be a mapping of sections, got {type(data).__name__}")
+    top = structure(_TopLevel, data, "")
+    integrator = top.integrator or build_component("integrator", {"type": "velocity_verlet"}, "integrator")
+    contacts = _contacts_from_dict(top.contacts, top.grains)
+    config = Config(top.run, top.cell, top.grains, contacts, top.driver, integrator, top.diagnostics, top.output)
+    _check_consistency(config)
+    return config
+
+
+def _contacts_from_dict(data, grains):
+    if not isinstance(data, dict):
+        raise ConfigError("contacts", f"must be a mapping of pair types, got {type(data).__name__}")
+    for key in data:
+        if key not in PAIR_TYPES:
+            raise ConfigError(join("contacts", key), f"unknown pair type (known: {', '.join(PAIR_TYPES)})")
+    contacts = {}
+    for pair in PAIR_TYPES:
+        if pair not in data:
+            raise ConfigError(join("contacts", pair), "missing (required)")
+        mass = grains.mass / 2.0 if pair == "grain_grain" else grains.mass
+        contacts[pair] = pair_contact_from_dict(data[pair], join("contacts", pair), mass)
+    return contacts
+
+
+def pair_contact_from_dict(data, path, effective_mass):
+    """A PairContact from ``{type, <law parameters>, [restitution, reference_velocity]}``."""
+    from granflow.config.fields import build_component, component_class
+    from granflow.contact.calibration import calibrate_cached
+
+    law_cls = component_class("contact_law", data, path)
+    law_data = dict(data)
+    restitution = _pop_number(law_data, "restitution", path, minimum=0, maximum=1, exclusive_minimum=True)
+    reference_velocity = _pop_number(law_data, "reference_velocity", path, minimum=0, exclusive_minimum=True)
+    if restitution is None:
+        law = build_component("contact_law", law_data, path)
+        return PairContact(law, None, reference_velocity, False)
+    if reference_velocity is None:
+        raise ConfigError(join(path, "reference_velocity"), "missing (required with restitution)")
+    damping = law_cls.damping_parameter
+    if damping is None:
+        raise ConfigError(join(path, "restitution"), f"contact law {law_cls.name!r} has no damping to calibrate")
+    if damping in law_data:
+        raise ConfigError(join(path, damping), "give either damping or restitution, not both")
+    probe = build_component("contact_law", {**law_data, damping: 0.0}, path)
+    value = calibrate_cached(probe, restitution, reference_velocity, effective_mass)
+    return PairContact(construct(type(probe), {**unstructure_fields(probe), damping: value}, path),
+                       restitution, reference_velocity, True)
+
+
+def _pop_number(data, key, path, **bounds):
+    from granflow.config.fields import parse_number
+
+    if key not in data:
+        return None
+    return parse_number(data.pop(key), join(path, key), **bounds)
+
+
+def _check_consistency(config):
+    if config.grains.radius * 2 > config.cell.radius * 2 and config.cell.side_wall:
+        raise ConfigError("grains.radius", f"grains ({config.grains.radius} m) do not fit in the cell "
+                                           f"(radius {config.cell.radius} m)")
+    if config.run.dt == "auto":
+        for pair in PAIR_TYPES:
+            if config.contacts[pair].reference_velocity is None:
+                raise ConfigError(join(join("contacts", pair), "reference_velocity"),
+                                  "missing (run.dt: auto needs each pair type's reference velocity)")
+
+
+def _boolean(value, path):
+    if not isinstance(value, bool):
+        raise ConfigError(path, f"must be true or false, got {value!r}")
+    return value

@@ -1,0 +1,67 @@
+"""Damping calibration: the damping that gives a target restitution at one impact speed."""
+import functools
+
+from scipy.optimize import brentq
+
+from granflow.contact.impact import impact
+from granflow.errors import ConfigError
+
+_EXPANSIONS = 60
+
+
+def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_verlet", **parameters):
+    """The value of ``law``'s damping parameter for which a binary impact at ``velocity`` (m/s)
+    with ``effective_mass`` (kg) has coefficient of restitution ``restitution``.
+
+    ``law`` is a ContactLaw class, an instance, or a registered name; ``parameters`` are the law's
+    other parameters (e.g. ``stiffness=1.47e7``). The restitution is measured by ``impact`` with
+    the production integrator, and the damping found by Brent's method to |Δe| < 1e-7.
+    """
+    law_cls = _law_class(law)
+    name = law_cls.damping_parameter
+    if name is None:
+        raise ConfigError("restitution", f"contact law {law_cls.name!r} has no damping parameter to calibrate")
+    if not 0.0 < restitution <= 1.0:
+        raise ConfigError("restitution", f"must be in (0, 1], got {restitution!r}")
+    if not isinstance(law, type) and not isinstance(law, str):
+        parameters = {**{k: getattr(law, k) for k in law.parameter_names()}, **parameters}
+    parameters.pop(name, None)
+    if restitution == 1.0:
+        return 0.0
+
+    def excess(damping):
+        trial = law_cls(**parameters, **{name: damping})
+        return impact(trial, velocity, effective_mass, integrator=integrator).restitution - restitution
+
+    upper = _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass)
+    for _ in range(_EXPANSIONS):
+        if excess(upper) < 0.0:
+            return brentq(excess, 0.0, upper, xtol=1e-14, rtol=1e-12)
+        upper *= 2.0
+    raise ConfigError("restitution", f"no damping of law {law_cls.name!r} reaches e = {restitution} at {velocity} m/s")
+
+
+def _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass):
+    """A damping that dissipates a fair share of the impact energy: m_eff / t_c in the law's
+    units times the overlap-dependence the law's damping term carries (found by one trial)."""
+    probe = law_cls(**parameters, **{name: 0.0})
+    t_c = probe.contact_time(effective_mass, velocity)
+    overlap = velocity * t_c / 3.0
+    unit_damping = law_cls(**parameters, **{name: 1.0})
+    per_unit = unit_damping.force(overlap, velocity) - probe.force(overlap, velocity)
+    return 0.5 * effective_mass * velocity / t_c / per_unit
+
+
+def _law_class(law):
+    if isinstance(law, str):
+        from granflow.registry import get_registry
+
+        return get_registry().get("contact_law", law)
+    return law if isinstance(law, type) else type(law)
+
+
+@functools.lru_cache(maxsize=256)
+def calibrate_cached(law, restitution, velocity, effective_mass):
+    """``calibrate`` for a law instance (its damping ignored), memoised: sweeps and repeated
+    config loads calibrate each distinct pair type once per process."""
+    return calibrate(law, restitution, velocity, effective_mass)

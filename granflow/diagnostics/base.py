@@ -1,0 +1,37 @@
+"""The diagnostic component: observes a run and produces summary variables; never changes it.
+
+A diagnostic is an attrs class whose fields are its YAML parameters; the simulation makes a
+fresh copy for each run. It is told when the measurement starts (``begin``), receives every
+output interval's record (``record``: the interval's accumulators and the base-contact episodes
+the kernel logged in it), and returns its results as ``Variable`` objects (``results``).
+Diagnostics see per-interval data only; per-step work stays inside the kernel's accumulators.
+"""
+from typing import ClassVar
+
+import attrs
+
+
+@attrs.frozen
+class Variable:
+    """A summary variable: value (scalar or array), CF units, long name and dimension names."""
+
+    value: object
+    units: str
+    long_name: str
+    dims: tuple = ()
+
+
+class Diagnostic:
+    """Base class of diagnostics."""
+
+    name: ClassVar[str]
+
+    def begin(self, simulation):
+        """Called when the measurement window starts (after settling)."""
+
+    def record(self, interval):
+        """Called with each output interval's ``IntervalRecord`` during the measurement."""
+
+    def results(self):
+        """A dict of name -> Variable, written as summary variables at the end of the run."""
+        return {}

@@ -1,0 +1,26 @@
+"""The writer component: where a run's frames and summaries go (selected by ``output.format``)."""
+from typing import ClassVar
+
+
+class Writer:
+    """Base class of output writers; one instance per run.
+
+    ``open(path, layout)`` creates the file (``layout`` describes grains and global attributes),
+    ``write_frame(frame)`` appends one output frame and makes it durable, ``write_summary(vars)``
+    writes the summary variables, ``close()`` closes the file; closing twice is harmless.
+    """
+
+    name: ClassVar[str]
+    extension: ClassVar[str] = ""
+
+    def open(self, path, layout):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def write_frame(self, frame):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def write_summary(self, variables):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def close(self):  # pragma: no cover - abstract
+        raise NotImplementedError

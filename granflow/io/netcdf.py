@@ -1,0 +1,78 @@
+"""The netCDF writer: CF-described variables, an unlimited ``time`` dimension, a sync per frame.
+
+The file is netCDF-3 (64-bit offset): records are appended and the record count in the header
+is rewritten on every sync, so a process killed between frames leaves a file that opens with
+every frame up to the last flush (a netCDF-4/HDF5 file can be left unreadable).
+"""
+import netCDF4
+import numpy as np
+
+from granflow.io.base import Writer
+
+FRAME_VARIABLES = {
+    # name: (dimensions, units, long_name)
+    "time": (("time",), "s", "simulation time"),
+    "position": (("time", "grain", "xyz"), "m", "grain centre position"),
+    "velocity": (("time", "grain", "xyz"), "m s-1", "grain velocity"),
+    "base_position": (("time",), "m", "base height z_b"),
+    "base_velocity": (("time",), "m s-1", "base velocity u_b"),
+    "kinetic_energy": (("time",), "J", "total kinetic energy of the grains"),
+    "potential_energy": (("time",), "J", "total gravitational potential energy of the grains"),
+    "elastic_energy": (("time",), "J", "elastic energy stored in the contacts"),
+    "base_work": (("time",), "J", "work done by the base since the measurement started"),
+    "dissipated_energy": (("time",), "J", "energy dissipated in contacts since the measurement started"),
+}
+
+
+class NetcdfWriter(Writer):
+    """Writes ``FRAME_VARIABLES`` per frame and the summaries as scalar (or small) variables."""
+
+    name = "netcdf"
+    extension = ".nc"
+
+    def __init__(self):
+        self.dataset = None
+        self.frames = 0
+
+    def open(self, path, layout):
+        ds = netCDF4.Dataset(path, "w", format="NETCDF3_64BIT_OFFSET")
+        ds.createDimension("time", None)
+        ds.createDimension("grain", layout["grains"])
+        ds.createDimension("xyz", 3)
+        for name, (dims, units, long_name) in FRAME_VARIABLES.items():
+            _define(ds, name, dims, units, long_name)
+        _define(ds, "xyz", ("xyz",), "1", "Cartesian component (0: x, 1: y, 2: z up)", "i4")[:] = [0, 1, 2]
+        _define(ds, "grain_radius", ("grain",), "m", "grain radius")[:] = layout["radius"]
+        _define(ds, "grain_mass", ("grain",), "kg", "grain mass")[:] = layout["mass"]
+        ds.setncatts(layout["attributes"])
+        ds.sync()
+        self.dataset = ds
+
+    def write_frame(self, frame):
+        ds, k = self.dataset, self.frames
+        for name in FRAME_VARIABLES:
+            ds[name][k] = frame[name]
+        self.frames += 1
+        ds.sync()
+
+    def write_summary(self, variables):
+        ds = self.dataset
+        for name, variable in variables.items():
+            value = np.asarray(variable.value)
+            for dim, size in zip(variable.dims, value.shape):
+                if dim not in ds.dimensions:
+                    ds.createDimension(dim, size)
+            dtype = "i4" if np.issubdtype(value.dtype, np.integer) else "f8"
+            _define(ds, name, variable.dims, variable.units, variable.long_name, dtype)[...] = value
+        ds.sync()
+
+    def close(self):
+        if self.dataset is not None and self.dataset.isopen():
+            self.dataset.close()
+
+
+def _define(ds, name, dims, units, long_name, dtype="f8"):
+    variable = ds.createVariable(name, dtype, dims)
+    variable.units = units
+    variable.long_name = long_name
+    return variable

@@ -1,0 +1,128 @@
+"""The numpy reference kernel: accelerations of all grains, vectorised over grains and pairs.
+
+Sign conventions: an overlap δ > 0 means contact; its rate dδ/dt > 0 means approach; every law
+returns a repulsive force magnitude ≥ 0 along the contact normal. The base is the plane
+z = z_b(t) (normal +z), the side wall the cylinder ρ = R (normal −ρ̂, towards the axis).
+"""
+import attrs
+import numpy as np
+
+from granflow.geometry import NeighbourList
+
+
+@attrs.frozen
+class PairLaw:
+    """A contact law bound to its parameter values (what the kernel calls per contact)."""
+
+    law: object
+    parameters: tuple
+
+    @classmethod
+    def of(cls, law):
+        return cls(law, law.parameters())
+
+    def force(self, overlap, rate):
+        """Normal force (N) and damping power (W, ≥ 0 on average) for contacts δ > 0."""
+        force = self.law.normal_force(overlap, rate, *self.parameters)
+        elastic = self.law.normal_force(overlap, np.zeros_like(rate), *self.parameters)
+        return force, (force - elastic) * rate
+
+    def energy(self, overlap):
+        return self.law.elastic_energy(overlap, *self.parameters)
+
+
+@attrs.define(eq=False)
+class ContactForces:
+    """Evaluates accelerations (m/s²) for the integrator and keeps what the last evaluation saw.
+
+    After each call: ``base_force`` (N, per grain, +z), ``base_velocity`` (m/s) and
+    ``base_position`` (m) at that time, ``dissipation_power`` (W, all contacts),
+    ``elastic_energy`` (J), ``max_overlap_ratio`` (largest δ / r) and ``worst`` (a description
+    of the contact with that overlap, for error messages).
+    """
+
+    radius: np.ndarray
+    mass: np.ndarray
+    grain_grain: PairLaw
+    grain_wall: PairLaw
+    grain_base: PairLaw
+    driver: object
+    cell_radius: float
+    side_wall: bool
+    base: bool
+    gravity: float
+    neighbours: NeighbourList
+    base_force: np.ndarray = None
+    base_velocity: float = 0.0
+    base_position: float = 0.0
+    dissipation_power: float = 0.0
+    elastic_energy: float = 0.0
+    max_overlap_ratio: float = 0.0
+    worst: str = ""
+
+    def __call__(self, x, v, t):
+        n = len(self.radius)
+        force = np.zeros((n, 3))
+        self.dissipation_power, self.elastic_energy, self.max_overlap_ratio, self.worst = 0.0, 0.0, 0.0, ""
+        self._grain_grain(x, v, force)
+        if self.side_wall:
+            self._side_wall(x, v, force)
+        self.base_force = np.zeros(n)
+        z_b, u_b, _ = self.driver.motion(t)
+        self.base_position, self.base_velocity = float(z_b), float(u_b)
+        if self.base:
+            self._base(x, v, force)
+        acceleration = force / self.mass[:, None]
+        acceleration[:, 2] -= self.gravity
+        return acceleration
+
+    def _grain_grain(self, x, v, force):
+        i, j = self.neighbours.pairs(x)
+        d = x[i] - x[j]
+        dist = np.sqrt(np.einsum("ij,ij->i", d, d))
+        overlap = self.radius[i] + self.radius[j] - dist
+        touching = overlap > 0.0
+        if not touching.any():
+            return
+        i, j, d, dist, overlap = i[touching], j[touching], d[touching], dist[touching], overlap[touching]
+        normal = d / dist[:, None]
+        rate = -np.einsum("ij,ij->i", v[i] - v[j], normal)
+        magnitude, dissipation = self.grain_grain.force(overlap, rate)
+        pair_force = magnitude[:, None] * normal
+        for k in range(3):  # bincount sums in index order: deterministic, unlike np.add.at threads
+            force[:, k] += np.bincount(i, pair_force[:, k], len(x)) - np.bincount(j, pair_force[:, k], len(x))
+        self._account(dissipation, self.grain_grain.energy(overlap), overlap / np.minimum(self.radius[i], self.radius[j]),
+                      lambda k: f"grains {i[k]} and {j[k]}")
+
+    def _side_wall(self, x, v, force):
+        rho = np.hypot(x[:, 0], x[:, 1])
+        overlap = rho + self.radius - self.cell_radius
+        touching = np.flatnonzero(overlap > 0.0)
+        if touching.size == 0:
+            return
+        outward = x[touching, :2] / rho[touching, None]
+        rate = np.einsum("ij,ij->i", v[touching, :2], outward)
+        magnitude, dissipation = self.grain_wall.force(overlap[touching], rate)
+        force[touching, :2] -= magnitude[:, None] * outward
+        self._account(dissipation, self.grain_wall.energy(overlap[touching]),
+                      overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the side wall")
+
+    def _base(self, x, v, force):
+        overlap = self.base_position + self.radius - x[:, 2]
+        touching = np.flatnonzero(overlap > 0.0)
+        if touching.size == 0:
+            return
+        rate = self.base_velocity - v[touching, 2]
+        magnitude, dissipation = self.grain_base.force(overlap[touching], rate)
+        self.base_force[touching] = magnitude
+        force[touching, 2] += magnitude
+        self._account(dissipation, self.grain_base.energy(overlap[touching]),
+                      overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base")
+
+    def _account(self, dissipation, energy, ratio, describe):
+        self.dissipation_power += float(dissipation.sum())
+        self.elastic_energy += float(energy.sum())
+        k = int(np.argmax(ratio))
+        if ratio[k] > self.max_overlap_ratio:
+            self.max_overlap_ratio = float(ratio[k])
+            self.worst = describe(k)

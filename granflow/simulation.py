@@ -1,0 +1,194 @@
+"""The run loop: a config composed into a state, a force kernel, an integrator and a writer."""
+import math
+import sys
+
+import attrs
+import numpy as np
+
+from granflow.errors import NumericalError
+from granflow.geometry import NeighbourList, insert_grains
+from granflow.kernels.numpy_forces import ContactForces, PairLaw
+from granflow.state import ParticleState
+from granflow.timestep import resolve_time_step
+
+
+@attrs.frozen
+class IntervalRecord:
+    """What one output interval of the measurement adds up to (given to each diagnostic).
+
+    ``start``/``end`` in s; ``base_work`` (J) the exact work the base did on the grains,
+    Σ F_z u_b dt over the interval's steps; ``dissipated`` (J) the work of all contact damping;
+    ``steps`` the number of time steps.
+    """
+
+    start: float
+    end: float
+    base_work: float
+    dissipated: float
+    steps: int
+
+
+class Simulation:
+    """A run of one config. Build it, optionally adjust ``state`` (positions and velocities),
+    then call ``run()``.
+
+    The run loop, per time step (``_advance``)::
+
+        integrator.step(x, v, t, dt, forces)      # forces(x, v, t): neighbour list (rebuilt when a
+                                                  #   grain moved > skin/2), grain–grain, side-wall and
+                                                  #   base contacts, gravity -> accelerations
+        t = step * dt
+        base_work  += Σ_i F_base,i · u_b(t) · dt  # exact work of the base, from the same forces
+        dissipated += P_damping(t) · dt
+        guard: largest overlap / radius <= run.max_overlap, else stop with NumericalError
+
+    and around it (``run``)::
+
+        start the integrator (one force evaluation)
+        settle for run.settle (nothing recorded)
+        write frame 0; then for each output interval of run.duration:
+            advance the interval's steps; check every value is finite
+            write a frame (positions, velocities, base, energies, cumulative work) and flush
+            hand the interval's record to every diagnostic
+        write the summaries (base power per area, energy balance, diagnostics' results); close
+    """
+
+    def __init__(self, config, registry=None):
+        from granflow.registry import get_registry
+
+        self.config = config
+        self.registry = registry or get_registry()
+        self.dt = resolve_time_step(config)
+        self.driver = config.driver
+        self.integrator = attrs.evolve(config.integrator)
+        self.diagnostics = [attrs.evolve(d) for d in config.diagnostics]
+        self.rng = np.random.default_rng(config.run.seed)
+        grains = config.grains
+        radius = np.full(grains.count, grains.radius)
+        position = insert_grains(grains.count, grains.radius, config.cell.radius, self.driver.stroke,
+                                 grains.packing, self.rng)
+        velocity = self.rng.normal(scale=grains.initial_speed / math.sqrt(3.0), size=(grains.count, 3))
+        self.state = ParticleState(position, velocity, radius, np.full(grains.count, grains.mass))
+        self.forces = ContactForces(
+            radius=self.state.radius, mass=self.state.mass,
+            grain_grain=PairLaw.of(config.contacts["grain_grain"].law),
+            grain_wall=PairLaw.of(config.contacts["grain_wall"].law),
+            grain_base=PairLaw.of(config.contacts["grain_base"].law),
+            driver=self.driver, cell_radius=config.cell.radius, side_wall=config.cell.side_wall,
+            base=config.cell.base, gravity=config.run.gravity,
+            neighbours=NeighbourList(2.0 * grains.radius, config.run.skin * grains.radius))
+        self.step_count = 0
+        self.base_work = 0.0
+        self.dissipated = 0.0
+
+    @property
+    def base_area(self):
+        """π R², m² (the base area the heat flux is normalised by)."""
+        return math.pi * self.config.cell.radius**2
+
+    def energies(self):
+        """(kinetic, gravitational potential, elastic) energy in J at the current state."""
+        s = self.state
+        return s.kinetic_energy(), s.potential_energy(self.config.run.gravity), self.forces.elastic_energy
+
+    def run(self, output=None, progress=None):
+        """Settle, measure, write ``output`` (default ``output.path``); returns the summary dict."""
+        from granflow.io.layout import output_layout
+
+        run = self.config.run
+        settle_steps = round(run.settle / self.dt)
+        interval_steps = max(1, round(self.config.output.interval / self.dt))
+        intervals = max(1, round(run.duration / (interval_steps * self.dt)))
+        writer = self.registry.get("writer", self.config.output.format)()
+        writer.open(output or self.config.output.path, output_layout(self))
+        bar = _progress_bar(settle_steps + intervals * interval_steps, progress)
+        try:
+            self.integrator.start(self.state.position, self.state.velocity, 0.0, self.dt, self.forces)
+            self.registry.call("granflow_run_start", simulation=self)
+            self._advance(settle_steps)
+            bar.update(settle_steps)
+            measure_start = self.step_count * self.dt
+            energy_start = self.energies()
+            self.base_work = self.dissipated = 0.0
+            for diagnostic in self.diagnostics:
+                diagnostic.begin(self)
+            writer.write_frame(self._frame())
+            for _ in range(intervals):
+                record = self._measure_interval(interval_steps)
+                writer.write_frame(self._frame())
+                for diagnostic in self.diagnostics:
+                    diagnostic.record(record)
+                bar.update(interval_steps)
+            summary = self._summary(measure_start, energy_start)
+            writer.write_summary(summary)
+            self.registry.call("granflow_run_end", simulation=self, summary=summary)
+            return {name: variable.value for name, variable in summary.items()}
+        finally:
+            bar.close()
+            writer.close()
+
+    def _measure_interval(self, steps):
+        start, work, dissipated = self.step_count * self.dt, self.base_work, self.dissipated
+        self._advance(steps)
+        if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
+            self._fail("a position or velocity is not finite")
+        return IntervalRecord(start, self.step_count * self.dt, self.base_work - work,
+                              self.dissipated - dissipated, steps)
+
+    def _advance(self, steps):
+        x, v, dt, forces, bound = self.state.position, self.state.velocity, self.dt, self.forces, self.config.run.max_overlap
+        for _ in range(steps):
+            self.integrator.step(x, v, self.step_count * dt, dt, forces)
+            self.step_count += 1
+            self.base_work += float(forces.base_force.sum()) * forces.base_velocity * dt
+            self.dissipated += forces.dissipation_power * dt
+            if not forces.max_overlap_ratio <= bound:
+                self._fail(f"overlap of {forces.max_overlap_ratio:.3g} radii between {forces.worst} exceeds "
+                           f"run.max_overlap = {bound:g}")
+        self.state.t = self.step_count * dt
+
+    def _fail(self, what):
+        t = self.step_count * self.dt
+        raise NumericalError(f"numerical guard at step {self.step_count} (t = {t:.6g} s): {what}; "
+                             f"reduce run.dt (now {self.dt:.3g} s; try {self.dt / 4:.3g} s)")
+
+    def _frame(self):
+        kinetic, potential, elastic = self.energies()
+        return {"time": self.step_count * self.dt, "position": self.state.position, "velocity": self.state.velocity,
+                "base_position": self.forces.base_position, "base_velocity": self.forces.base_velocity,
+                "kinetic_energy": kinetic, "potential_energy": potential, "elastic_energy": elastic,
+                "base_work": self.base_work, "dissipated_energy": self.dissipated}
+
+    def _summary(self, measure_start, energy_start):
+        from granflow.diagnostics import Variable
+
+        duration = self.step_count * self.dt - measure_start
+        change = sum(self.energies()) - sum(energy_start)
+        imbalance = self.base_work - self.dissipated - change
+        summary = {
+            "measurement_time": Variable(duration, "s", "length of the measurement window"),
+            "time_step": Variable(self.dt, "s", "time step"),
+            "total_base_work": Variable(self.base_work, "J", "work done by the base on the grains"),
+            "total_dissipated_energy": Variable(self.dissipated, "J", "energy dissipated in all contacts"),
+            "energy_change": Variable(change, "J", "change of kinetic, potential and elastic energy"),
+            "energy_balance_residual": Variable(
+                imbalance / self.base_work if self.base_work else float("nan"), "1",
+                "(base work - dissipation - energy change) / base work"),
+            "mean_base_power_per_area": Variable(
+                self.base_work / duration / self.base_area, "W m-2",
+                "mean power injected by the base per unit base area (exact work / time / area)"),
+            "neighbour_list_builds": Variable(self.forces.neighbours.builds, "1", "neighbour-list rebuilds"),
+        }
+        for name, (value, units, long_name) in self.driver.summary().items():
+            summary[name] = Variable(value, units, long_name)
+        for diagnostic in self.diagnostics:
+            summary.update(diagnostic.results())
+        return summary
+
+
+def _progress_bar(total, progress):
+    """A tqdm bar on a terminal (``progress=None``: when stderr is a TTY), else a no-op."""
+    from tqdm import tqdm
+
+    enabled = sys.stderr.isatty() if progress is None else progress
+    return tqdm(total=total, disable=not enabled, unit="step", unit_scale=True, smoothing=0.1, mininterval=0.5)
