@@ -1,4 +1,4 @@
-"""The ``granflow`` command line: run, validate, plugins, impact, bench.
+"""The ``granflow`` command line: run, validate, plugins, impact, single-particle, bench.
 
 Exit codes: 0 success; 2 bad input (one line naming the key, file or value); 3 a run that went
 numerically wrong (the output written so far is kept).
@@ -9,7 +9,7 @@ import warnings
 
 from granflow.errors import InputError, NumericalError
 
-COMMANDS = ("run", "validate", "plugins", "impact", "bench")
+COMMANDS = ("run", "validate", "plugins", "impact", "single-particle", "bench")
 """Subcommand modules in granflow.commands, each with ``add_arguments(parser)`` and ``main(args)``."""
 
 

@@ -117,6 +117,17 @@ def choice(options, default=attrs.NOTHING, *, doc):
     return attrs.field(default=default, metadata={"parse": parse, "doc": doc})
 
 
+def boolean(default=attrs.NOTHING, *, doc):
+    """A true/false field (YAML booleans only: 0, 1 and strings are rejected)."""
+
+    def parse(value, path):
+        if not isinstance(value, bool):
+            raise ConfigError(path, f"must be true or false, got {value!r}")
+        return value
+
+    return attrs.field(default=default, metadata={"parse": parse, "doc": doc})
+
+
 def text(default=attrs.NOTHING, *, doc, optional=False):
     """A non-empty string field."""
 

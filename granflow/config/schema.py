@@ -1,7 +1,7 @@
 """The config schema: one frozen attrs class per YAML section (SI units throughout)."""
 import attrs
 
-from granflow.config.fields import (choice, component, component_list, construct, join, number, section,
+from granflow.config.fields import (boolean, choice, component, component_list, construct, join, number, section,
                                     structure, text, unstructure_fields)
 from granflow.errors import ConfigError
 
@@ -30,10 +30,8 @@ class CellSection:
     """``cell``: a vertical cylinder with a moving flat base, a side wall and an open top."""
 
     radius: float = number(doc="cylinder radius, m", minimum=0, exclusive_minimum=True)
-    side_wall: bool = attrs.field(default=True, metadata={"parse": lambda v, p: _boolean(v, p),
-                                                          "doc": "whether the cylindrical side wall exists"})
-    base: bool = attrs.field(default=True, metadata={"parse": lambda v, p: _boolean(v, p),
-                                                     "doc": "whether the base exists (off: free grains)"})
+    side_wall: bool = boolean(True, doc="whether the cylindrical side wall exists")
+    base: bool = boolean(True, doc="whether the base exists (off: free grains)")
 
 
 @attrs.frozen
@@ -190,8 +188,3 @@ def _check_consistency(config):
                 raise ConfigError(join(join("contacts", pair), "reference_velocity"),
                                   "missing (run.dt: auto needs each pair type's reference velocity)")
 
-
-def _boolean(value, path):
-    if not isinstance(value, bool):
-        raise ConfigError(path, f"must be true or false, got {value!r}")
-    return value

@@ -1,0 +1,1 @@
+"""Analyses built on granflow's components (single grain on a vibrating base, sweeps, plots)."""
