@@ -21,11 +21,12 @@ def bed_simulation(config_path, grains, overrides=()):
     return Simulation(config)
 
 
-def step_cost(simulation, steps, repeats):
-    """Median wall time per step in s over ``repeats`` blocks of ``steps`` steps."""
+def step_cost(simulation, steps, repeats, started=False):
+    """Median wall time per step in s over ``repeats`` blocks of ``steps`` steps (the integrator
+    is started first unless ``started``)."""
     s = simulation
-    s.integrator.start(s.state.position, s.state.velocity, 0.0, s.dt, s.forces)
-    s._advance(max(1, steps // 4))
+    if not started:
+        s.integrator.start(s.state.position, s.state.velocity, 0.0, s.dt, s.forces)
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
@@ -34,20 +35,24 @@ def step_cost(simulation, steps, repeats):
     return statistics.median(times)
 
 
-def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0):
-    """Rows of (grains, µs per step, steps per s, particle-steps per s); about ``budget`` s each."""
+def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, backend="numba"):
+    """Rows of (grains, µs per step, steps per s, particle-steps per s); about ``budget`` s each.
+    The beds are first settled onto the base (0.05 s) so the contacts are those of a running bed."""
     rows = []
     for grains in sizes:
-        simulation = bed_simulation(config_path, grains, ["run.settle=0"])
+        simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}"])
+        settle = step_cost(simulation, 20, 1)
+        simulation._advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))
         probe = step_cost(simulation, 20, 1)
         steps = max(10, int(budget / repeats / probe))
-        cost = step_cost(simulation, steps, repeats)
+        cost = step_cost(simulation, steps, repeats, started=True)
         rows.append((grains, cost * 1e6, 1.0 / cost, grains / cost))
     return rows
 
 
 def format_table(rows, backend):
+    """The rows as a fixed-width table."""
     lines = [f"{'backend':<8} {'grains':>7} {'us/step':>10} {'steps/s':>12} {'particle-steps/s':>17}"]
     for grains, micros, rate, particle_rate in rows:
-        lines.append(f"{backend:<8} {grains:>7} {micros:>10.2f} {rate:>12.0f} {particle_rate:>17.3e}")
+        lines.append(f"{backend:<8} {grains:>7} {micros:>10.3f} {rate:>12.0f} {particle_rate:>17.3e}")
     return "\n".join(lines)

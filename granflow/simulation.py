@@ -7,6 +7,7 @@ import numpy as np
 
 from granflow.errors import NumericalError
 from granflow.geometry import NeighbourList, insert_grains
+from granflow.kernels import make_stepper
 from granflow.kernels.numpy_forces import ContactForces, PairLaw
 from granflow.state import ParticleState
 from granflow.timestep import resolve_time_step
@@ -32,7 +33,8 @@ class Simulation:
     """A run of one config. Build it, optionally adjust ``state`` (positions and velocities),
     then call ``run()``.
 
-    The run loop, per time step (``_advance``)::
+    The run loop, per time step (``NumpyStepper.advance``; the compiled ``NumbaStepper`` fuses the
+    same steps, in the same order, into one kernel call per chunk of steps)::
 
         integrator.step(x, v, t, dt, forces)      # forces(x, v, t): neighbour list (rebuilt when a
                                                   #   grain moved > skin/2), grain–grain, side-wall and
@@ -80,6 +82,7 @@ class Simulation:
         self.step_count = 0
         self.base_work = 0.0
         self.dissipated = 0.0
+        self.backend, self.stepper = make_stepper(self)
 
     @property
     def base_area(self):
@@ -89,7 +92,7 @@ class Simulation:
     def energies(self):
         """(kinetic, gravitational potential, elastic) energy in J at the current state."""
         s = self.state
-        return s.kinetic_energy(), s.potential_energy(self.config.run.gravity), self.forces.elastic_energy
+        return s.kinetic_energy(), s.potential_energy(self.config.run.gravity), self.stepper.elastic_energy
 
     def run(self, output=None, progress=None):
         """Settle, measure, write ``output`` (default ``output.path``); returns the summary dict."""
@@ -131,23 +134,19 @@ class Simulation:
         start, work, dissipated = self.step_count * self.dt, self.base_work, self.dissipated
         self._advance(steps)
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
-            self._fail("a position or velocity is not finite")
+            self.fail("a position or velocity is not finite")
         return IntervalRecord(start, self.step_count * self.dt, self.base_work - work,
                               self.dissipated - dissipated, steps)
 
     def _advance(self, steps):
-        x, v, dt, forces, bound = self.state.position, self.state.velocity, self.dt, self.forces, self.config.run.max_overlap
-        for _ in range(steps):
-            self.integrator.step(x, v, self.step_count * dt, dt, forces)
-            self.step_count += 1
-            self.base_work += float(forces.base_force.sum()) * forces.base_velocity * dt
-            self.dissipated += forces.dissipation_power * dt
-            if not forces.max_overlap_ratio <= bound:
-                self._fail(f"overlap of {forces.max_overlap_ratio:.3g} radii between {forces.worst} exceeds "
-                           f"run.max_overlap = {bound:g}")
-        self.state.t = self.step_count * dt
+        self.stepper.advance(steps)
 
-    def _fail(self, what):
+    def fail_overlap(self, ratio, where):
+        """Stop the run: an overlap of ``ratio`` radii between ``where`` exceeds the bound."""
+        self.fail(f"overlap of {ratio:.3g} radii between {where} exceeds run.max_overlap = {self.config.run.max_overlap:g}")
+
+    def fail(self, what):
+        """Stop the run with a NumericalError naming the step, the time and a smaller dt."""
         t = self.step_count * self.dt
         raise NumericalError(f"numerical guard at step {self.step_count} (t = {t:.6g} s): {what}; "
                              f"reduce run.dt (now {self.dt:.3g} s; try {self.dt / 4:.3g} s)")
@@ -155,7 +154,7 @@ class Simulation:
     def _frame(self):
         kinetic, potential, elastic = self.energies()
         return {"time": self.step_count * self.dt, "position": self.state.position, "velocity": self.state.velocity,
-                "base_position": self.forces.base_position, "base_velocity": self.forces.base_velocity,
+                "base_position": self.stepper.base_position, "base_velocity": self.stepper.base_velocity,
                 "kinetic_energy": kinetic, "potential_energy": potential, "elastic_energy": elastic,
                 "base_work": self.base_work, "dissipated_energy": self.dissipated}
 
@@ -177,7 +176,7 @@ class Simulation:
             "mean_base_power_per_area": Variable(
                 self.base_work / duration / self.base_area, "W m-2",
                 "mean power injected by the base per unit base area (exact work / time / area)"),
-            "neighbour_list_builds": Variable(self.forces.neighbours.builds, "1", "neighbour-list rebuilds"),
+            "neighbour_list_builds": Variable(self.stepper.neighbour_builds, "1", "neighbour-list rebuilds"),
         }
         for name, (value, units, long_name) in self.driver.summary().items():
             summary[name] = Variable(value, units, long_name)

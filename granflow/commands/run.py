@@ -15,7 +15,7 @@ def main(args):
     simulation = Simulation(config)
     output = args.output or config.output.path
     summary = simulation.run(output=output, progress=args.progress)
-    print(f"wrote {output}: {simulation.step_count} steps of dt = {simulation.dt:.4g} s")
+    print(f"wrote {output}: {simulation.step_count} steps of dt = {simulation.dt:.4g} s ({simulation.backend})")
     for name in ("mean_heat_flux", "mean_base_power_per_area", "energy_balance_residual"):
         if name in summary:
             print(f"  {name} = {summary[name]:.6g}")

@@ -18,7 +18,8 @@ class RunSection:
     dt: object = number("auto", doc="time step in s, or 'auto' (t_c/100 of the stiffest pair type)",
                         minimum=0, exclusive_minimum=True, keyword="auto")
     gravity: float = number(9.81, doc="gravitational acceleration (down), m s-2", minimum=0)
-    backend: str = choice(("numpy",), "numpy", doc="step-loop implementation")
+    backend: str = choice(("auto", "numba", "numpy"), "auto",
+                          doc="step loop: numba (compiled), numpy (reference), auto (numba if installed)")
     max_overlap: float = number(0.05, doc="largest allowed overlap as a share of the grain radius",
                                 minimum=0, maximum=1, exclusive_minimum=True)
     skin: float = number(0.2, doc="neighbour-list skin as a share of the grain radius",

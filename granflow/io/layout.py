@@ -21,6 +21,7 @@ def output_layout(simulation):
             "granflow_version": __version__,
             "config": yaml.safe_dump(config.to_dict(), sort_keys=False),
             "time_step": simulation.dt,
+            "backend": simulation.backend,
             **calibrated,
         },
     }

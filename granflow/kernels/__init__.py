@@ -1,1 +1,45 @@
-"""Step kernels: the numpy reference force evaluation (compiled kernels plug in beside it)."""
+"""Step kernels: the numpy reference stepper and the compiled (numba) one."""
+import warnings
+
+from granflow.errors import ConfigError
+
+
+def make_stepper(simulation):
+    """(backend name, stepper) for ``run.backend``: ``numpy``; ``numba``; ``auto`` (numba when
+    installed). A contact law numba cannot compile draws one warning naming it and the run falls
+    back to numpy."""
+    from granflow.kernels.numpy_forces import NumpyStepper
+
+    wanted = simulation.config.run.backend
+    if wanted == "numpy":
+        return "numpy", NumpyStepper(simulation)
+    from granflow.kernels.numba_backend import SUPPORTED_INTEGRATORS, numba_available
+
+    if not numba_available():
+        if wanted == "numba":
+            raise ConfigError("run.backend", "numba is not installed (pip install numba), use numpy")
+        return "numpy", NumpyStepper(simulation)
+    if not isinstance(simulation.integrator, SUPPORTED_INTEGRATORS):
+        warnings.warn(f"integrator {simulation.integrator.name!r} has no compiled kernel; running on numpy")
+        return "numpy", NumpyStepper(simulation)
+    return _compiled_stepper(simulation)
+
+
+def _compiled_stepper(simulation):
+    from numba.core.errors import NumbaError
+
+    from granflow.kernels.numba_backend import NumbaStepper, load_kernels, warm_up
+
+    laws = [simulation.config.contacts[pair].law for pair in ("grain_grain", "grain_wall", "grain_base")]
+    try:
+        kernels = load_kernels([type(law) for law in laws])
+        warm_up(kernels, laws)
+    except NumbaError as exc:
+        names = ", ".join(sorted({law.name for law in laws}))
+        first_line = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        warnings.warn(f"contact law(s) {names} could not be compiled by numba ({first_line}); "
+                      f"running on the numpy backend")
+        from granflow.kernels.numpy_forces import NumpyStepper
+
+        return "numpy", NumpyStepper(simulation)
+    return "numba", NumbaStepper(simulation, kernels)

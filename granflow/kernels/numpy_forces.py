@@ -59,6 +59,10 @@ class ContactForces:
     elastic_energy: float = 0.0
     max_overlap_ratio: float = 0.0
     worst: str = ""
+    inverse_mass: np.ndarray = attrs.field(init=False)
+
+    def __attrs_post_init__(self):
+        self.inverse_mass = 1.0 / self.mass
 
     def __call__(self, x, v, t):
         n = len(self.radius)
@@ -72,7 +76,7 @@ class ContactForces:
         self.base_position, self.base_velocity = float(z_b), float(u_b)
         if self.base:
             self._base(x, v, force)
-        acceleration = force / self.mass[:, None]
+        acceleration = force * self.inverse_mass[:, None]
         acceleration[:, 2] -= self.gravity
         return acceleration
 
@@ -95,7 +99,7 @@ class ContactForces:
                       lambda k: f"grains {i[k]} and {j[k]}")
 
     def _side_wall(self, x, v, force):
-        rho = np.hypot(x[:, 0], x[:, 1])
+        rho = np.sqrt(x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1])
         overlap = rho + self.radius - self.cell_radius
         touching = np.flatnonzero(overlap > 0.0)
         if touching.size == 0:
@@ -126,3 +130,43 @@ class ContactForces:
         if ratio[k] > self.max_overlap_ratio:
             self.max_overlap_ratio = float(ratio[k])
             self.worst = describe(k)
+
+
+class NumpyStepper:
+    """Advances a Simulation one integrator step at a time with ``ContactForces`` (the reference).
+
+    Exposes what the frames need: ``elastic_energy`` (J), ``base_position`` (m), ``base_velocity``
+    (m/s) of the last force evaluation, and ``neighbour_builds``.
+    """
+
+    def __init__(self, simulation):
+        self.simulation = simulation
+        self.forces = simulation.forces
+
+    @property
+    def elastic_energy(self):
+        return self.forces.elastic_energy
+
+    @property
+    def base_position(self):
+        return self.forces.base_position
+
+    @property
+    def base_velocity(self):
+        return self.forces.base_velocity
+
+    @property
+    def neighbour_builds(self):
+        return self.forces.neighbours.builds
+
+    def advance(self, steps):
+        s, forces = self.simulation, self.forces
+        x, v, dt, bound = s.state.position, s.state.velocity, s.dt, s.config.run.max_overlap
+        for _ in range(steps):
+            s.integrator.step(x, v, s.step_count * dt, dt, forces)
+            s.step_count += 1
+            s.base_work += float(forces.base_force.sum()) * forces.base_velocity * dt
+            s.dissipated += forces.dissipation_power * dt
+            if not forces.max_overlap_ratio <= bound:
+                s.fail_overlap(forces.max_overlap_ratio, forces.worst)
+        s.state.t = s.step_count * dt

@@ -7,6 +7,7 @@ import pytest
 from granflow.cli import main
 from granflow.config import load_config
 from granflow.errors import ConfigError, InputError
+from granflow.registry import get_registry
 from tests.conftest import CONFIGS
 
 PAPER = str(CONFIGS / "sheikh2015.yaml")
@@ -23,7 +24,8 @@ def cli_error(capsys, *argv):
 
 @pytest.mark.parametrize("override,expected", [
     ("contacts.grain_base.restitution=1.7", "contacts.grain_base.restitution: must be in (0, 1], got 1.7"),
-    ("contacts.grain_grain.type=hrtz", "unknown contact law 'hrtz' (known: hertz, kuwabara_kono, linear)"),
+    ("contacts.grain_grain.type=hrtz",
+     f"contacts.grain_grain.type: unknown contact law 'hrtz' (known: {', '.join(get_registry().names('contact_law'))})"),
     ("run.dt=-1", "run.dt: must be > 0"),
     ("run.dt=fast", "run.dt: must be 'auto' or a number"),
     ("run.duration=.nan", "run.duration: must be finite"),
