@@ -24,7 +24,10 @@ driver:
   frequency: 100.0       # Hz
   rms_velocity: 0.54     # m/s; amplitude a = sqrt(2) v_b / omega
   phase: 0.0
-diagnostics: []
+diagnostics:
+  - {type: heat_flux}
+  - {type: collision_typing}
+  - {type: profiles}
 output:
   path: sheikh2015_r115.nc
   interval: 1.0e-3       # s between frames

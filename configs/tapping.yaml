@@ -22,6 +22,9 @@ driver:
   tap_duration: 0.01       # s
   interval: 0.1            # s between tap starts
   peak_acceleration: 49.05 # m/s^2 (5 g)
+diagnostics:
+  - {type: heat_flux}
+  - {type: collision_typing}
 output:
   path: tapping.nc
   interval: 1.0e-3

@@ -8,6 +8,7 @@ import numpy as np
 from granflow.errors import NumericalError
 from granflow.geometry import NeighbourList, insert_grains
 from granflow.kernels import make_stepper
+from granflow.kernels.base_contacts import BaseContactLog
 from granflow.kernels.numpy_forces import ContactForces, PairLaw
 from granflow.state import ParticleState
 from granflow.timestep import resolve_time_step
@@ -19,7 +20,8 @@ class IntervalRecord:
 
     ``start``/``end`` in s; ``base_work`` (J) the exact work the base did on the grains,
     Σ F_z u_b dt over the interval's steps; ``dissipated`` (J) the work of all contact damping;
-    ``steps`` the number of time steps.
+    ``steps`` the number of time steps; ``episodes`` the grain–base contact episodes that ended
+    in it (see ``granflow.kernels.base_contacts``); ``state`` the ParticleState at its end.
     """
 
     start: float
@@ -27,6 +29,8 @@ class IntervalRecord:
     base_work: float
     dissipated: float
     steps: int
+    episodes: dict
+    state: object
 
 
 class Simulation:
@@ -51,7 +55,7 @@ class Simulation:
         write frame 0; then for each output interval of run.duration:
             advance the interval's steps; check every value is finite
             write a frame (positions, velocities, base, energies, cumulative work) and flush
-            hand the interval's record to every diagnostic
+            hand the interval's record to every diagnostic; stop early if one has what it needs
         write the summaries (base power per area, energy balance, diagnostics' results); close
     """
 
@@ -80,8 +84,10 @@ class Simulation:
             base=config.cell.base, gravity=config.run.gravity,
             neighbours=NeighbourList(2.0 * grains.radius, config.run.skin * grains.radius))
         self.step_count = 0
+        self.measure_start = 0.0
         self.base_work = 0.0
         self.dissipated = 0.0
+        self.base_log = BaseContactLog(grains.count, self.dt)
         self.backend, self.stepper = make_stepper(self)
 
     @property
@@ -110,9 +116,10 @@ class Simulation:
             self.registry.call("granflow_run_start", simulation=self)
             self._advance(settle_steps)
             bar.update(settle_steps)
-            measure_start = self.step_count * self.dt
+            measure_start = self.measure_start = self.step_count * self.dt
             energy_start = self.energies()
             self.base_work = self.dissipated = 0.0
+            self.base_log.drain()  # episodes that ended while settling are not measured
             for diagnostic in self.diagnostics:
                 diagnostic.begin(self)
             writer.write_frame(self._frame())
@@ -122,6 +129,8 @@ class Simulation:
                 for diagnostic in self.diagnostics:
                     diagnostic.record(record)
                 bar.update(interval_steps)
+                if any(diagnostic.should_stop() for diagnostic in self.diagnostics):
+                    break
             summary = self._summary(measure_start, energy_start)
             writer.write_summary(summary)
             self.registry.call("granflow_run_end", simulation=self, summary=summary)
@@ -136,7 +145,7 @@ class Simulation:
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
         return IntervalRecord(start, self.step_count * self.dt, self.base_work - work,
-                              self.dissipated - dissipated, steps)
+                              self.dissipated - dissipated, steps, self.base_log.drain(), self.state)
 
     def _advance(self, steps):
         self.stepper.advance(steps)

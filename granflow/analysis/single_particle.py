@@ -46,6 +46,8 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from granflow.contact.base import ContactLaw
+from granflow.diagnostics.collision_types import (COLLISION_TYPES, EXTENDED_CONTACT_TIME_FACTOR,  # noqa: F401
+                                                  EXTENDED_MIN_EPISODES, TYPE_II_EPISODES, collision_type)
 from granflow.drive.sine import Sine
 from granflow.errors import InputError, NumericalError
 from granflow.registry import get_registry
@@ -59,21 +61,8 @@ PAPER_STIFFNESS = 1.47e7
 PAPER_MASS = 6.74e-6
 """Grain mass of the paper, kg (the default ``mass``)."""
 
-TYPE_II_EPISODES = 2
-"""Number of contact episodes of a type II collision (one episode is type I)."""
-
-EXTENDED_MIN_EPISODES = 3
-"""An interaction with at least this many contact episodes is extended type II."""
-
-EXTENDED_CONTACT_TIME_FACTOR = 3.0
-"""An interaction whose total contact time exceeds this multiple of the Hertz contact time at the
-incoming speed (``law.contact_time(mass, v)``) is extended type II, whatever its episode count."""
-
 MAX_BASE_PERIODS = 20.0
 """Time limit of one interaction, in base periods; a grain still interacting then is captured."""
-
-COLLISION_TYPES = ("I", "II", "extended_II")
-"""The collision types, in the order of their integer codes 1, 2, 3 (netCDF flag values)."""
 
 START_CONVENTIONS = ("base", "stroke_top")
 """Named start heights: on the base surface at t = 0, or at the top of the stroke (2a)."""
@@ -485,12 +474,9 @@ def _result(setup, episodes, samples, outgoing_speed):
 
 
 def classify(episodes, reference_contact_time, captured=False):
-    """Collision type ("I", "II" or "extended_II") of a sequence of Episodes (see the thresholds
-    ``TYPE_II_EPISODES``, ``EXTENDED_MIN_EPISODES``, ``EXTENDED_CONTACT_TIME_FACTOR``; s)."""
-    total = sum(episode.duration for episode in episodes)
-    if captured or len(episodes) >= EXTENDED_MIN_EPISODES or total > EXTENDED_CONTACT_TIME_FACTOR * reference_contact_time:
-        return "extended_II"
-    return "II" if len(episodes) == TYPE_II_EPISODES else "I"
+    """Collision type ("I", "II" or "extended_II") of a sequence of Episodes (thresholds in
+    ``granflow.diagnostics.collision_types``; s)."""
+    return collision_type(len(episodes), sum(e.duration for e in episodes), reference_contact_time, captured)
 
 
 class _Samples:

@@ -16,7 +16,22 @@ def main(args):
     output = args.output or config.output.path
     summary = simulation.run(output=output, progress=args.progress)
     print(f"wrote {output}: {simulation.step_count} steps of dt = {simulation.dt:.4g} s ({simulation.backend})")
-    for name in ("mean_heat_flux", "mean_base_power_per_area", "energy_balance_residual"):
-        if name in summary:
-            print(f"  {name} = {summary[name]:.6g}")
+    for line in summary_lines(summary):
+        print(f"  {line}")
     return 0
+
+
+def summary_lines(summary):
+    """The headline results of a run, as text lines."""
+    lines = []
+    if "mean_heat_flux" in summary:
+        lines.append(f"mean heat flux = {summary['mean_heat_flux']:.5g} ± {summary['mean_heat_flux_stderr']:.2g} W m-2 "
+                     f"({summary['grain_base_collisions']} grain-base contact episodes)")
+    else:
+        lines.append(f"mean base power per area = {summary['mean_base_power_per_area']:.5g} W m-2")
+    if "fraction_type_I" in summary:
+        lines.append("collision types: " + ", ".join(
+            f"{kind} {summary[f'fraction_type_{kind}']:.1%} (flux share {summary[f'heat_flux_share_type_{kind}']:.1%})"
+            for kind in ("I", "II", "extended_II")))
+    lines.append(f"energy balance residual = {summary['energy_balance_residual']:.2e} of the base work")
+    return lines

@@ -20,13 +20,14 @@ from granflow._version import __version__
 from granflow.analysis import single_particle as sp
 from granflow.config.fields import boolean, build_component, component, join, number, parse_number, section, structure
 from granflow.config.loader import read_yaml
+from granflow.diagnostics.collision_types import FLAG_ATTRIBUTES
 from granflow.drive.sine import Sine
 from granflow.errors import ConfigError, InputError, NumericalError
 
 DEFAULT_LAW = {"type": "hertz", "stiffness": sp.PAPER_STIFFNESS}
 """The paper's contact: elastic Hertz, K in N m^-3/2."""
 
-TYPE_FLAGS = {"flag_values": np.array([1, 2, 3], dtype=np.int8), "flag_meanings": "type_I type_II extended_type_II"}
+TYPE_FLAGS = {**FLAG_ATTRIBUTES, "flag_values": np.array(FLAG_ATTRIBUTES["flag_values"], dtype=np.int8)}
 """CF flag attributes of the collision-type variables (codes of ``sp.COLLISION_TYPES``)."""
 
 

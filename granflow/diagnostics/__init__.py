@@ -1,6 +1,9 @@
 """Diagnostics (components): measurements taken from a run without changing it."""
 from granflow.diagnostics.base import Diagnostic, Variable
+from granflow.diagnostics.collisions import CollisionTyping
+from granflow.diagnostics.heat_flux import HeatFlux
+from granflow.diagnostics.profiles import Profiles
 
-BUILTIN_DIAGNOSTICS = ()
+BUILTIN_DIAGNOSTICS = (HeatFlux, CollisionTyping, Profiles)
 
-__all__ = ["Diagnostic", "Variable", "BUILTIN_DIAGNOSTICS"]
+__all__ = ["Diagnostic", "Variable", "HeatFlux", "CollisionTyping", "Profiles", "BUILTIN_DIAGNOSTICS"]

@@ -13,12 +13,14 @@ import attrs
 
 @attrs.frozen
 class Variable:
-    """A summary variable: value (scalar or array), CF units, long name and dimension names."""
+    """A summary variable: value (scalar or array), CF units, long name, dimension names and any
+    further CF attributes (e.g. ``flag_values``/``flag_meanings``)."""
 
     value: object
     units: str
     long_name: str
     dims: tuple = ()
+    attributes: dict = attrs.field(factory=dict)
 
 
 class Diagnostic:
@@ -31,6 +33,10 @@ class Diagnostic:
 
     def record(self, interval):
         """Called with each output interval's ``IntervalRecord`` during the measurement."""
+
+    def should_stop(self):
+        """Whether the measurement has what it needs and the run may end early."""
+        return False
 
     def results(self):
         """A dict of name -> Variable, written as summary variables at the end of the run."""

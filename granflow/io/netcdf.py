@@ -59,11 +59,19 @@ class NetcdfWriter(Writer):
         ds = self.dataset
         for name, variable in variables.items():
             value = np.asarray(variable.value)
+            empty = value.size == 0 and value.ndim > 0
+            if empty:  # netCDF-3 has no zero-length fixed dimension: one missing entry instead
+                value = np.ma.masked_all((1,) * value.ndim, dtype=value.dtype)
             for dim, size in zip(variable.dims, value.shape):
                 if dim not in ds.dimensions:
                     ds.createDimension(dim, size)
             dtype = "i4" if np.issubdtype(value.dtype, np.integer) else "f8"
-            _define(ds, name, variable.dims, variable.units, variable.long_name, dtype)[...] = value
+            target = _define(ds, name, variable.dims, variable.units, variable.long_name, dtype)
+            if empty:
+                target.comment = "no entries in this run (the one element is missing)"
+            for key, attribute in variable.attributes.items():
+                target.setncattr(key, np.asarray(attribute, dtype=dtype) if key == "flag_values" else attribute)
+            target[...] = value
         ds.sync()
 
     def close(self):

@@ -125,32 +125,36 @@ class NumbaStepper:
             z_b, u_b, _ = s.driver.motion(times)
             z_b, u_b = np.ascontiguousarray(z_b, dtype=float), np.ascontiguousarray(u_b, dtype=float)
             self.sums[:] = 0.0
-            taken = self._run(chunk, z_b, u_b)
+            taken = self._run(chunk, times, z_b, u_b)
             s.base_work += self.sums[0]
             s.dissipated += self.sums[1]
             s.step_count += taken
             done += taken
             if taken:
                 self.base_position, self.base_velocity = float(z_b[taken - 1]), float(u_b[taken - 1])
+            if s.base_log.nearly_full():
+                s.base_log.spill()
             if self.counts[0] < 0:
                 s.fail(f"{-self.counts[0]} candidate pairs exceed the geometric bound {len(self.first)}")
             if not self.out[2] <= s.config.run.max_overlap:
                 s.fail_overlap(float(self.out[2]), self._describe_worst())
         s.state.t = s.step_count * s.dt
 
-    def _run(self, chunk, z_b, u_b):
+    def _run(self, chunk, times, z_b, u_b):
         s = self.simulation
         st, cfg = s.state, s.config
+        log = s.base_log
         common = (st.radius, s.forces.inverse_mass, cfg.run.gravity, cfg.cell.radius, cfg.cell.side_wall, cfg.cell.base,
                   *self.laws, self.reference, self.half_skin2, self.cutoff, self.first, self.second, self.counts,
-                  cfg.run.max_overlap, self.sums, self.out)
+                  cfg.run.max_overlap, self.sums, self.out, (log.touching, log.open, log.grain, log.table, log.count))
         integrator = s.integrator
         if isinstance(integrator, VelocityVerlet):
-            return self.kernels.run_verlet(chunk, s.dt, z_b, u_b, st.position, st.velocity, integrator._a, *common)
+            return self.kernels.run_verlet(chunk, s.dt, times, z_b, u_b, st.position, st.velocity, integrator._a,
+                                           *common)
         values = integrator.values
         pascal = np.array([[comb(m, j) for j in range(values)] for m in range(values)], dtype=float)
         alpha = np.array(CORRECTOR_COEFFICIENTS[values])
-        return self.kernels.run_gear(chunk, s.dt, z_b, u_b, integrator._r, alpha, pascal, st.position,
+        return self.kernels.run_gear(chunk, s.dt, times, z_b, u_b, integrator._r, alpha, pascal, st.position,
                                      st.velocity, *common)
 
     def _describe_worst(self):

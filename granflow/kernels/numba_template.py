@@ -80,9 +80,11 @@ def build_pairs(x, cutoff, first, second):
 
 
 @njit(cache=True, error_model="numpy")
-def forces(x, v, z_b, u_b, radius, inverse_mass, gravity, cell_radius, side_wall, base, pg, pw, pb,
-           first, second, pair_count, acceleration, base_force, plus, minus, out):
-    """Accelerations (m/s²) into ``acceleration``; per-grain base force (N) into ``base_force``;
+def forces(t, dt, x, v, z_b, u_b, radius, inverse_mass, gravity, cell_radius, side_wall, base, pg, pw, pb,
+           first, second, pair_count, acceleration, base_force, plus, minus, out, log):
+    """Accelerations (m/s²) at time t into ``acceleration``; per-grain base force (N) into
+    ``base_force``; grain–base episodes into ``log`` = (touching, open, grain, table, count), the
+    arrays of ``granflow.kernels.base_contacts.BaseContactLog``, updated as its ``record`` does;
     ``out`` = [dissipation power (W), elastic energy (J), largest overlap / radius, kind, a, b,
     total base force (N)] where kind (0 pair, 1 wall, 2 base) and a, b name the contact with
     that overlap."""
@@ -151,6 +153,9 @@ def forces(x, v, z_b, u_b, radius, inverse_mass, gravity, cell_radius, side_wall
                 ratio = overlap / radius[i]
                 if ratio > worst:
                     worst, out[3], out[4], out[5] = ratio, 2.0, i, -1
+                log_touch(log, i, t, dt, overlap, v[i, 2], u_b, f)
+            elif log[0][i]:
+                log_end(log, i, t, v[i, 2], u_b)
         acceleration[i, 0] = f0 * inverse_mass[i]
         acceleration[i, 1] = f1 * inverse_mass[i]
         acceleration[i, 2] = f2 * inverse_mass[i] - gravity
@@ -158,6 +163,39 @@ def forces(x, v, z_b, u_b, radius, inverse_mass, gravity, cell_radius, side_wall
     out[1] = elastic
     out[2] = worst
     out[6] = base_total
+
+
+@njit(cache=True, error_model="numpy")
+def log_touch(log, i, t, dt, overlap, grain_velocity, base_velocity, force):
+    """Grain i overlaps the base at time t: open its episode if new, add F u_b dt to its work."""
+    touching, opened = log[0], log[1]
+    if touching[i] == 0:
+        touching[i] = 1
+        opened[i, 0] = t
+        opened[i, 1] = grain_velocity
+        opened[i, 2] = base_velocity
+        opened[i, 3] = 0.0
+        opened[i, 4] = 0.0
+    opened[i, 3] += force * base_velocity * dt
+    opened[i, 4] = max(opened[i, 4], overlap)
+
+
+@njit(cache=True, error_model="numpy")
+def log_end(log, i, t, grain_velocity, base_velocity):
+    """Grain i's episode ended at time t: append it to the table of ended episodes."""
+    touching, opened, grains, table, count = log
+    k = count[0]
+    grains[k] = i
+    table[k, 0] = opened[i, 0]
+    table[k, 1] = t
+    table[k, 2] = opened[i, 1]
+    table[k, 3] = opened[i, 2]
+    table[k, 4] = grain_velocity
+    table[k, 5] = base_velocity
+    table[k, 6] = opened[i, 3]
+    table[k, 7] = opened[i, 4]
+    count[0] = k + 1
+    touching[i] = 0
 
 
 @njit(cache=True, error_model="numpy")
@@ -190,13 +228,13 @@ def refresh_pairs(x, moved2, reference, half_skin2, cutoff, first, second, count
 
 
 @njit(cache=True, error_model="numpy")
-def run_verlet(steps, dt, z_b, u_b, x, v, a, radius, inverse_mass, gravity, cell_radius, side_wall,
-               base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, bound, sums, out):
+def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, inverse_mass, gravity, cell_radius, side_wall,
+               base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, bound, sums, out, log):
     """Advance ``steps`` velocity-Verlet steps (see ``granflow.integrate.verlet``). ``z_b``,
     ``u_b``: base position and velocity at the end of each step. ``sums`` accumulates
     [base work (J), dissipated energy (J)]. Returns the steps done: fewer when the pair arrays
     overflow (``counts[0]`` < 0; cannot happen below the overlap bound) or the overlap bound is
-    exceeded (``out[2]`` > bound).
+    exceeded (``out[2]`` > bound) or the episode log must be drained.
 
     Each step's closing half kick is applied in the same pass as the next step's opening kick
     and drift (the same operations, in the same order, per element), and the displacement since
@@ -225,11 +263,11 @@ def run_verlet(steps, dt, z_b, u_b, x, v, a, radius, inverse_mass, gravity, cell
         if not refresh_pairs(x, moved2, reference, half_skin2, cutoff, first, second, counts):
             done = s
             break
-        forces(x, v_pred, z_b[s], u_b[s], radius, inverse_mass, gravity, cell_radius, side_wall, base, pg, pw, pb,
-               first, second, counts[0], a, base_force, plus, minus, out)
+        forces(times[s], dt, x, v_pred, z_b[s], u_b[s], radius, inverse_mass, gravity, cell_radius, side_wall, base,
+               pg, pw, pb, first, second, counts[0], a, base_force, plus, minus, out, log)
         sums[0] += out[6] * u_b[s] * dt
         sums[1] += out[0] * dt
-        if not out[2] <= bound:
+        if not out[2] <= bound or log[4][0] > log[3].shape[0] - n:  # guard, or the log needs draining
             done = s + 1
             break
     if done > 0:
@@ -240,8 +278,9 @@ def run_verlet(steps, dt, z_b, u_b, x, v, a, radius, inverse_mass, gravity, cell
 
 
 @njit(cache=True, error_model="numpy")
-def run_gear(steps, dt, z_b, u_b, r, alpha, pascal, x, v, radius, inverse_mass, gravity, cell_radius, side_wall, base,
-             pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, bound, sums, out):
+def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, x, v, radius, inverse_mass, gravity, cell_radius,
+             side_wall, base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, bound, sums, out,
+             log):
     """Advance ``steps`` Gear predictor–corrector steps on the scaled derivatives ``r``
     (values, N, 3) (see ``granflow.integrate.gear``); otherwise as ``run_verlet``."""
     values, n = r.shape[0], r.shape[1]
@@ -264,8 +303,8 @@ def run_gear(steps, dt, z_b, u_b, r, alpha, pascal, x, v, radius, inverse_mass, 
         if not refresh_pairs(x, largest_displacement2(x, reference), reference, half_skin2, cutoff, first, second,
                              counts):
             return s
-        forces(x, velocity, z_b[s], u_b[s], radius, inverse_mass, gravity, cell_radius, side_wall, base, pg, pw, pb,
-               first, second, counts[0], a, base_force, plus, minus, out)
+        forces(times[s], dt, x, velocity, z_b[s], u_b[s], radius, inverse_mass, gravity, cell_radius, side_wall,
+               base, pg, pw, pb, first, second, counts[0], a, base_force, plus, minus, out, log)
         for i in range(n):
             for k in range(3):
                 delta = 0.5 * dt * dt * a[i, k] - r[2, i, k]
@@ -277,6 +316,6 @@ def run_gear(steps, dt, z_b, u_b, r, alpha, pascal, x, v, radius, inverse_mass, 
                 v[i, k] = r[1, i, k] / dt
         sums[0] += out[6] * u_b[s] * dt
         sums[1] += out[0] * dt
-        if not out[2] <= bound:
+        if not out[2] <= bound or log[4][0] > log[3].shape[0] - n:
             return s + 1
     return steps

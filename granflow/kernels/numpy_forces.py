@@ -60,6 +60,8 @@ class ContactForces:
     max_overlap_ratio: float = 0.0
     worst: str = ""
     inverse_mass: np.ndarray = attrs.field(init=False)
+    log: object = None
+    """A BaseContactLog to record grain–base episodes in, or None (e.g. while Gear starts)."""
 
     def __attrs_post_init__(self):
         self.inverse_mass = 1.0 / self.mass
@@ -75,7 +77,9 @@ class ContactForces:
         z_b, u_b, _ = self.driver.motion(t)
         self.base_position, self.base_velocity = float(z_b), float(u_b)
         if self.base:
-            self._base(x, v, force)
+            overlap = self._base(x, v, force)
+            if self.log is not None:
+                self.log.record(t, overlap, v[:, 2], self.base_velocity, self.base_force)
         acceleration = force * self.inverse_mass[:, None]
         acceleration[:, 2] -= self.gravity
         return acceleration
@@ -115,13 +119,14 @@ class ContactForces:
         overlap = self.base_position + self.radius - x[:, 2]
         touching = np.flatnonzero(overlap > 0.0)
         if touching.size == 0:
-            return
+            return overlap
         rate = self.base_velocity - v[touching, 2]
         magnitude, dissipation = self.grain_base.force(overlap[touching], rate)
         self.base_force[touching] = magnitude
         force[touching, 2] += magnitude
         self._account(dissipation, self.grain_base.energy(overlap[touching]),
                       overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base")
+        return overlap
 
     def _account(self, dissipation, energy, ratio, describe):
         self.dissipation_power += float(dissipation.sum())
@@ -162,11 +167,15 @@ class NumpyStepper:
     def advance(self, steps):
         s, forces = self.simulation, self.forces
         x, v, dt, bound = s.state.position, s.state.velocity, s.dt, s.config.run.max_overlap
-        for _ in range(steps):
-            s.integrator.step(x, v, s.step_count * dt, dt, forces)
-            s.step_count += 1
-            s.base_work += float(forces.base_force.sum()) * forces.base_velocity * dt
-            s.dissipated += forces.dissipation_power * dt
-            if not forces.max_overlap_ratio <= bound:
-                s.fail_overlap(forces.max_overlap_ratio, forces.worst)
-        s.state.t = s.step_count * dt
+        forces.log = s.base_log
+        try:
+            for _ in range(steps):
+                s.integrator.step(x, v, s.step_count * dt, dt, forces)
+                s.step_count += 1
+                s.base_work += float(forces.base_force.sum()) * forces.base_velocity * dt
+                s.dissipated += forces.dissipation_power * dt
+                if not forces.max_overlap_ratio <= bound:
+                    s.fail_overlap(forces.max_overlap_ratio, forces.worst)
+        finally:
+            forces.log = None
+            s.state.t = s.step_count * dt

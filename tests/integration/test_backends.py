@@ -101,3 +101,17 @@ def test_uncompilable_law_warns_and_runs_on_numpy(load_paper, monkeypatch):
 
 def test_auto_backend_prefers_numba(load_paper):
     assert Simulation(load_paper()).backend == "numba"
+
+
+@pytest.mark.parametrize("integrator", ["velocity_verlet", "gear"])
+def test_both_backends_log_the_same_base_episodes(load_paper, integrator):
+    logs = {}
+    for backend in ("numpy", "numba"):
+        simulation = advance(bed_on_the_base(load_paper, backend, "kuwabara_kono", integrator), 4 * STEPS)
+        logs[backend] = {**simulation.base_log.drain(), "open": simulation.base_log.open,
+                         "touching": simulation.base_log.touching}
+    reference, compiled = logs["numpy"], logs["numba"]
+    assert len(reference["grain"]) > 3  # grains came and went
+    assert np.array_equal(reference["grain"], compiled["grain"])
+    for name, values in reference.items():
+        assert np.allclose(values, compiled[name], rtol=1e-9, atol=1e-15), name

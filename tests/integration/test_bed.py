@@ -129,7 +129,7 @@ def test_cli_run_writes_cf_netcdf(tmp_path, capsys):
     out = tmp_path / "out.nc"
     assert main(["run", str(CONFIGS / "sheikh2015.yaml"), "-o", str(out), "--set", "run.duration=0.02",
                  "--set", "run.settle=0"]) == 0
-    assert "mean_base_power_per_area" in capsys.readouterr().out
+    assert "mean heat flux = " in capsys.readouterr().out
     with xr.open_dataset(out) as ds:
         for name, variable in ds.variables.items():
             assert "units" in variable.attrs and "long_name" in variable.attrs, name
@@ -137,8 +137,8 @@ def test_cli_run_writes_cf_netcdf(tmp_path, capsys):
         assert ds.time.size == 21 and ds.time.attrs["units"] == "s"
         assert yaml.safe_load(ds.attrs["config"])["run"]["duration"] == 0.02
         assert ds.attrs["granflow_version"] == granflow.__version__
-        assert np.all(np.diff(ds.base_work.values) >= -1e-12) or True  # work may be negative; checked below
-        assert math.isfinite(float(ds.mean_base_power_per_area))
+        assert math.isfinite(float(ds.mean_base_power_per_area)) and "mean_heat_flux_stderr" in ds
+        assert ds.interaction_type.attrs["flag_meanings"] == "type_I type_II extended_type_II"
 
 
 def test_base_work_is_exact_sum_of_force_times_velocity(load_paper, tmp_path):

@@ -1,0 +1,134 @@
+"""Grain–base collision typing: the kernel's contact episodes grouped into interactions.
+
+An interaction starts when a grain touches the base after a flight. A later episode of the same
+grain belongs to it when the grain has not yet reached its apex since the last episode ended
+(the gap is shorter than v_out/g) and was not disturbed in flight (its incoming velocity matches
+free fall from the last outgoing one within ``disturbance`` m/s: otherwise another grain or the
+wall hit it). Types follow ``granflow.diagnostics.collision_types``. Per interaction: grain, start
+time, base phase at first contact, incoming and outgoing normal velocity (grain relative to
+base, m/s), number of episodes, total contact time, energy gained from the base (J) and type.
+Episodes still open when the run ends are included as if they ended then.
+"""
+import math
+import types
+
+import attrs
+import numpy as np
+
+from granflow.config.fields import number
+from granflow.diagnostics.base import Diagnostic, Variable
+from granflow.diagnostics.collision_types import (COLLISION_TYPES, EXTENDED_CONTACT_TIME_FACTOR, EXTENDED_MIN_EPISODES,
+                                                  FLAG_ATTRIBUTES, collision_type)
+
+INTERACTION_FIELDS = {
+    # name: (units, long_name)
+    "interaction_grain": ("1", "grain index of the interaction"),
+    "interaction_start": ("s", "time of first contact"),
+    "interaction_base_phase": ("rad", "base phase at first contact"),
+    "interaction_incoming_velocity": ("m s-1", "normal velocity of the grain relative to the base at first contact"),
+    "interaction_outgoing_velocity": ("m s-1", "normal velocity of the grain relative to the base at last separation"),
+    "interaction_episodes": ("1", "number of contact episodes"),
+    "interaction_contact_time": ("s", "total contact time"),
+    "interaction_energy_gained": ("J", "work done by the base on the grain during the interaction"),
+}
+
+
+@attrs.define
+class CollisionTyping(Diagnostic):
+    """Types every grain–base interaction of the measurement (see the module docstring)."""
+
+    name = "collision_typing"
+    extended_episodes: int = number(EXTENDED_MIN_EPISODES, doc="episodes that make an interaction extended type II",
+                                    integer=True, minimum=2)
+    extended_contact_factor: float = number(EXTENDED_CONTACT_TIME_FACTOR, minimum=1,
+                                            doc="contact time, in Hertz contact times, that makes it extended type II")
+    disturbance: float = number(0.02, minimum=0, exclusive_minimum=True,
+                                doc="velocity mismatch (m/s) that marks a flight as disturbed")
+    phase_bins: int = number(36, doc="bins of base phase for the phase-resolved heat flux", integer=True, minimum=1)
+    _open: dict = attrs.field(factory=dict, init=False)
+    _closed: list = attrs.field(factory=list, init=False)
+    _simulation: object = attrs.field(default=None, init=False)
+
+    def begin(self, simulation):
+        self._simulation = simulation
+
+    def record(self, interval):
+        episodes = interval.episodes
+        for k in range(len(episodes["grain"])):
+            self._add({name: values[k] for name, values in episodes.items()})
+
+    def _add(self, episode):
+        grain = int(episode["grain"])
+        current = self._open.get(grain)
+        if current is not None and self._continues(current[-1], episode):
+            current.append(episode)
+            return
+        if current is not None:
+            self._closed.append(current)
+        self._open[grain] = [episode]
+
+    def _continues(self, last, episode):
+        gravity = self._simulation.config.run.gravity
+        gap = episode["start"] - last["end"]
+        rising = max(0.0, last["grain_velocity_out"])
+        if gravity > 0.0 and gap > rising / gravity:
+            return False  # the grain passed its apex in between
+        expected = last["grain_velocity_out"] - gravity * gap
+        return abs(episode["grain_velocity_in"] - expected) <= self.disturbance
+
+    def interactions(self):
+        """Every interaction so far (open ones included), as a dict of arrays."""
+        groups = self._closed + list(self._open.values())
+        groups.sort(key=lambda group: group[0]["start"])
+        rows = [self._summarise(group) for group in groups]
+        names = list(INTERACTION_FIELDS) + ["interaction_type"]
+        return {name: np.array([row[k] for row in rows]) for k, name in enumerate(names)}
+
+    def _summarise(self, group):
+        s = self._simulation
+        first, last = group[0], group[-1]
+        incoming = first["grain_velocity_in"] - first["base_velocity_in"]
+        contact_time = sum(e["end"] - e["start"] for e in group)
+        law = s.config.contacts["grain_base"].law
+        reference = law.contact_time(s.config.grains.mass, max(abs(incoming), 1e-6))
+        kind = collision_type(len(group), contact_time, reference, extended_episodes=self.extended_episodes,
+                              extended_factor=self.extended_contact_factor)
+        return (int(first["grain"]), first["start"], float(s.driver.phase(first["start"])), incoming,
+                last["grain_velocity_out"] - last["base_velocity_out"], len(group), contact_time,
+                sum(e["work"] for e in group), COLLISION_TYPES.index(kind) + 1)
+
+    def results(self):
+        s = self._simulation
+        still_open = s.base_log.open_episodes(s.step_count * s.dt, s.state.velocity[:, 2], s.stepper.base_velocity)
+        self.record(types.SimpleNamespace(episodes=still_open))  # a grain riding the base at the end counts
+        table = self.interactions()
+        codes = table["interaction_type"]
+        energy = table["interaction_energy_gained"]
+        total_energy = energy.sum()
+        variables = {name: Variable(table[name], units, long_name, ("interaction",))
+                     for name, (units, long_name) in INTERACTION_FIELDS.items()}
+        variables["interaction_type"] = Variable(codes.astype(np.int32), "1", "grain-base collision type",
+                                                 ("interaction",), FLAG_ATTRIBUTES)
+        for code, kind in enumerate(COLLISION_TYPES, start=1):
+            chosen = codes == code
+            variables[f"collisions_type_{kind}"] = Variable(int(chosen.sum()), "1", f"type {kind} interactions")
+            variables[f"fraction_type_{kind}"] = Variable(float(chosen.mean()) if codes.size else math.nan, "1",
+                                                          f"fraction of interactions of type {kind}")
+            variables[f"heat_flux_share_type_{kind}"] = Variable(
+                float(energy[chosen].sum() / total_energy) if total_energy else math.nan, "1",
+                f"share of the base's energy input carried by type {kind} interactions")
+        variables.update(self._phase_resolved(table))
+        return variables
+
+    def _phase_resolved(self, table):
+        s = self._simulation
+        edges = np.linspace(0.0, 2.0 * math.pi, self.phase_bins + 1)
+        energy, _ = np.histogram(table["interaction_base_phase"], edges, weights=table["interaction_energy_gained"])
+        duration = s.step_count * s.dt - s.measure_start
+        return {
+            "phase_bin_centre": Variable(0.5 * (edges[:-1] + edges[1:]), "rad", "base phase at first contact",
+                                         ("phase_bin",)),
+            "heat_flux_by_phase": Variable(energy / duration / s.base_area, "W m-2",
+                                           "heat flux carried by interactions starting in each phase bin "
+                                           "(sums to the heat flux of all typed interactions)", ("phase_bin",)),
+        }

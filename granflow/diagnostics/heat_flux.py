@@ -1,0 +1,67 @@
+"""The base heat flux: the power the vibrating base injects per unit base area, with its error."""
+import math
+
+import attrs
+import numpy as np
+
+from granflow.config.fields import number
+from granflow.diagnostics.base import Diagnostic, Variable
+from granflow.diagnostics.blocking import block_average
+
+
+@attrs.define
+class HeatFlux(Diagnostic):
+    """Mean heat flux q = <Σ_i F_z,i u_b> / (π R²) in W m⁻² over the measurement, from the exact
+    work the base did in each output interval (summed inside the step), with a block-averaging
+    standard error; the number of grain–base contact episodes it rests on.
+
+    ``target_stderr`` (relative, optional) stops the run once the standard error has fallen
+    below it, after at least ``min_cycles`` base periods; ``run.duration`` stays the ceiling.
+    """
+
+    name = "heat_flux"
+    target_stderr: float = number(None, doc="stop when stderr/|mean| falls below this", minimum=0,
+                                  exclusive_minimum=True, optional=True)
+    min_cycles: float = number(0.0, doc="base periods measured before target_stderr may stop the run", minimum=0)
+    _area: float = attrs.field(default=0.0, init=False)
+    _period: float = attrs.field(default=math.inf, init=False)
+    _flux: list = attrs.field(factory=list, init=False)
+    _elapsed: float = attrs.field(default=0.0, init=False)
+    _episodes: int = attrs.field(default=0, init=False)
+
+    def begin(self, simulation):
+        self._area = simulation.base_area
+        self._period = simulation.driver.period
+
+    def record(self, interval):
+        duration = interval.end - interval.start
+        self._flux.append(interval.base_work / duration / self._area)
+        self._elapsed += duration
+        self._episodes += len(interval.episodes["grain"])
+
+    def estimate(self):
+        """The BlockEstimate of the mean flux so far (W m⁻²)."""
+        return block_average(self._flux)
+
+    def should_stop(self):
+        if self.target_stderr is None or self._elapsed < self.min_cycles * self._period:
+            return False
+        estimate = self.estimate()
+        return estimate.converged and estimate.stderr <= self.target_stderr * abs(estimate.mean)
+
+    def results(self):
+        estimate = self.estimate()
+        interval = self._elapsed / max(1, len(self._flux))
+        return {
+            "mean_heat_flux": Variable(estimate.mean, "W m-2", "mean heat flux injected by the base per unit base area"),
+            "mean_heat_flux_stderr": Variable(estimate.stderr, "W m-2",
+                                              "standard error of mean_heat_flux (block averaging)"),
+            "heat_flux_block_length": Variable(estimate.block_length * interval, "s",
+                                               "block length chosen for the standard error"),
+            "heat_flux_blocks": Variable(estimate.blocks, "1", "number of blocks behind the standard error"),
+            "heat_flux_stderr_converged": Variable(int(estimate.converged), "1",
+                                                   "1 if the block means decorrelated, else 0"),
+            "grain_base_collisions": Variable(self._episodes, "1",
+                                              "grain-base contact episodes in the measurement"),
+            "heat_flux": Variable(np.array(self._flux), "W m-2", "heat flux per output interval", ("interval",)),
+        }

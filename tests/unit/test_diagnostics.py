@@ -1,0 +1,111 @@
+"""Diagnostics on constructed data: block averaging, collision typing of episode sequences."""
+import math
+import types
+
+import numpy as np
+import pytest
+
+from granflow.contact import KuwabaraKono
+from granflow.diagnostics import CollisionTyping
+from granflow.diagnostics.blocking import block_average
+from granflow.drive import Sine
+from granflow.kernels.base_contacts import EPISODE_FIELDS, BaseContactLog
+
+G = 9.81
+
+
+def test_block_average_of_white_noise_is_the_naive_error():
+    x = np.random.default_rng(0).normal(5.0, 2.0, 4096)
+    estimate = block_average(x)
+    assert estimate.converged and estimate.mean == pytest.approx(5.0, abs=0.1)
+    assert estimate.stderr == pytest.approx(2.0 / math.sqrt(4096), rel=0.15)
+
+
+def test_block_average_of_correlated_series_finds_the_true_error():
+    rng = np.random.default_rng(1)
+    phi, n = 0.9, 2**16
+    x = np.empty(n)
+    x[0] = 0.0
+    for k in range(1, n):
+        x[k] = phi * x[k - 1] + rng.normal()
+    true_stderr = math.sqrt(1 / (1 - phi**2) * (1 + phi) / (1 - phi) / n)  # AR(1) variance of the mean
+    estimate = block_average(x)
+    assert estimate.converged and estimate.block_length > 8
+    assert estimate.stderr == pytest.approx(true_stderr, rel=0.25)
+    assert estimate.stderr > 3 * np.std(x) / math.sqrt(n)  # the naive error is far too small
+
+
+def fake_simulation(gravity=G):
+    config = types.SimpleNamespace(run=types.SimpleNamespace(gravity=gravity),
+                                   grains=types.SimpleNamespace(mass=6.74e-6),
+                                   contacts={"grain_base": types.SimpleNamespace(law=KuwabaraKono(1.47e7, 61.0))})
+    return types.SimpleNamespace(config=config, driver=Sine(frequency=15.0, rms_velocity=0.54), dt=1e-7,
+                                 step_count=10_000_000, measure_start=0.0, base_area=math.pi * 9e-3**2,
+                                 base_log=BaseContactLog(2, 1e-7), state=types.SimpleNamespace(velocity=np.zeros((2, 3))),
+                                 stepper=types.SimpleNamespace(base_velocity=0.0))
+
+
+def episode(grain, start, end, v_in, v_out, work=1e-7, u_in=0.0, u_out=0.0):
+    values = dict(start=start, end=end, grain_velocity_in=v_in, base_velocity_in=u_in, grain_velocity_out=v_out,
+                  base_velocity_out=u_out, work=work, max_overlap=1e-6)
+    return {"grain": np.array([grain]), **{name: np.array([values[name]]) for name in EPISODE_FIELDS}}
+
+
+def typed(*episodes, gravity=G):
+    diagnostic = CollisionTyping()
+    diagnostic.begin(fake_simulation(gravity))
+    for e in episodes:
+        diagnostic.record(types.SimpleNamespace(episodes=e))
+    return diagnostic.interactions()
+
+
+def test_one_episode_is_type_one():
+    table = typed(episode(0, 0.0, 4e-5, -0.5, 0.4))
+    assert list(table["interaction_type"]) == [1] and list(table["interaction_episodes"]) == [1]
+
+
+def test_recatch_by_the_same_stroke_is_type_two():
+    # the grain leaves at 0.05 m/s and is caught again 2 ms later, before its apex (5.1 ms)
+    t_end = 4e-5
+    gap = 2e-3
+    table = typed(episode(0, 0.0, t_end, -0.5, 0.05), episode(0, t_end + gap, t_end + gap + 4e-5, 0.05 - G * gap, 0.3))
+    assert list(table["interaction_type"]) == [2] and list(table["interaction_episodes"]) == [2]
+    assert table["interaction_energy_gained"][0] == pytest.approx(2e-7)
+
+
+def test_grain_riding_on_the_base_is_extended_type_two():
+    pieces, t = [], 0.0
+    for _ in range(5):  # five touches 0.2 ms apart, the grain never rising away
+        pieces.append(episode(3, t, t + 1e-4, 0.2, 0.21))
+        t += 1e-4 + 2e-4
+        pieces[-1]["grain_velocity_out"][:] = 0.2 + G * 2e-4  # so the next touch continues the flight
+    table = typed(*pieces)
+    assert list(table["interaction_type"]) == [3] and list(table["interaction_episodes"]) == [5]
+
+
+def test_one_sustained_contact_is_extended_type_two():
+    table = typed(episode(0, 0.0, 1e-3, -0.3, 0.3))  # 1 ms against a Hertz contact time near 45 µs
+    assert list(table["interaction_type"]) == [3]
+
+
+def test_after_the_apex_a_new_interaction_starts():
+    table = typed(episode(0, 0.0, 4e-5, -0.5, 0.1), episode(0, 0.03, 0.03004, 0.1 - G * 0.03, 0.2))
+    assert list(table["interaction_type"]) == [1, 1]
+
+
+def test_a_disturbed_flight_starts_a_new_interaction():
+    gap = 2e-3  # before the apex, but arriving far faster than free fall allows: hit by a grain
+    table = typed(episode(0, 0.0, 4e-5, -0.5, 0.05), episode(0, 4e-5 + gap, 8e-5 + gap, -0.4, 0.2))
+    assert list(table["interaction_type"]) == [1, 1]
+
+
+def test_type_fractions_and_flux_shares():
+    diagnostic = CollisionTyping()
+    diagnostic.begin(fake_simulation())
+    for e in (episode(0, 0.0, 4e-5, -0.5, 0.4, work=3e-7), episode(1, 0.1, 0.101, -0.2, 0.2, work=1e-7)):
+        diagnostic.record(types.SimpleNamespace(episodes=e))
+    results = diagnostic.results()
+    assert results["fraction_type_I"].value == 0.5 and results["fraction_type_extended_II"].value == 0.5
+    assert results["heat_flux_share_type_I"].value == pytest.approx(0.75)
+    assert results["heat_flux_by_phase"].value.sum() * 1.0 * fake_simulation().base_area == pytest.approx(4e-7)
+    assert results["interaction_type"].attributes["flag_meanings"] == "type_I type_II extended_type_II"
