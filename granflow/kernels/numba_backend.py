@@ -106,7 +106,8 @@ class NumbaStepper:
         self.counts = np.array([-1, 0], dtype=np.int64)  # [pairs (−1: build needed), builds]
         self.sums = np.zeros(2)
         self.out = np.zeros(7)
-        self.base_position = self.base_velocity = 0.0
+        z_b, u_b, _ = s.driver.motion(0.0)
+        self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step
 
     @property
     def elastic_energy(self):
