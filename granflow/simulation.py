@@ -5,13 +5,25 @@ import sys
 import attrs
 import numpy as np
 
-from granflow.errors import NumericalError
+from granflow.errors import ConfigError, NumericalError
 from granflow.geometry import NeighbourList, insert_grains
+from granflow.io.checkpoint import first_difference, read_checkpoint, write_checkpoint
 from granflow.kernels import make_stepper
 from granflow.kernels.base_contacts import BaseContactLog
 from granflow.kernels.numpy_forces import ContactForces, PairLaw
 from granflow.state import ParticleState
 from granflow.timestep import resolve_time_step
+
+
+@attrs.frozen
+class RunPlan:
+    """Step counts of a run: settling, one output interval, the intervals measured, and the
+    steps between checkpoints."""
+
+    settle_steps: int
+    interval_steps: int
+    intervals: int
+    checkpoint_steps: int
 
 
 @attrs.frozen
@@ -50,12 +62,13 @@ class Simulation:
 
     and around it (``run``)::
 
-        start the integrator (one force evaluation)
-        settle for run.settle (nothing recorded)
+        start the integrator (one force evaluation), or reload a checkpoint (resume)
+        settle for run.settle (nothing recorded), checkpointing every output.checkpoint_interval
         write frame 0; then for each output interval of run.duration:
             advance the interval's steps; check every value is finite
             write a frame (positions, velocities, base, energies, cumulative work) and flush
-            hand the interval's record to every diagnostic; stop early if one has what it needs
+            hand the interval's record to every diagnostic; checkpoint if due;
+            stop early if a diagnostic has what it needs
         write the summaries (base power per area, energy balance, diagnostics' results); close
     """
 
@@ -84,7 +97,10 @@ class Simulation:
             base=config.cell.base, gravity=config.run.gravity,
             neighbours=NeighbourList(2.0 * grains.radius, config.run.skin * grains.radius))
         self.step_count = 0
+        self.checkpoint_step = 0
+        self.intervals_done = None  # None while settling, then output intervals measured
         self.measure_start = 0.0
+        self.energy_start = None
         self.base_work = 0.0
         self.dissipated = 0.0
         self.base_log = BaseContactLog(grains.count, self.dt)
@@ -100,44 +116,106 @@ class Simulation:
         s = self.state
         return s.kinetic_energy(), s.potential_energy(self.config.run.gravity), self.stepper.elastic_energy
 
-    def run(self, output=None, progress=None):
-        """Settle, measure, write ``output`` (default ``output.path``); returns the summary dict."""
+    def run(self, output=None, progress=None, resume=False):
+        """Settle, measure, write ``output`` (default ``output.path``); returns the summary dict.
+
+        With ``output.checkpoint_interval`` set, the complete state is checkpointed beside the
+        output that often (simulated time); ``resume=True`` continues from the last checkpoint
+        and appends to the same file, ending in the state an uninterrupted run would reach.
+        """
         from granflow.io.layout import output_layout
 
-        run = self.config.run
-        settle_steps = round(run.settle / self.dt)
-        interval_steps = max(1, round(self.config.output.interval / self.dt))
-        intervals = max(1, round(run.duration / (interval_steps * self.dt)))
+        path = output or self.config.output.path
+        run, plan = self.config.run, self._plan()
         writer = self.registry.get("writer", self.config.output.format)()
-        writer.open(output or self.config.output.path, output_layout(self))
-        bar = _progress_bar(settle_steps + intervals * interval_steps, progress)
+        if resume:
+            saved = read_checkpoint(path)
+            self._restore(saved)
+            writer.reopen(path, saved["frames"])
+        else:
+            writer.open(path, output_layout(self))
+        bar = _progress_bar(plan.settle_steps + plan.intervals * plan.interval_steps, progress)
+        bar.update(self.step_count)
         try:
-            self.integrator.start(self.state.position, self.state.velocity, 0.0, self.dt, self.forces)
-            self.registry.call("granflow_run_start", simulation=self)
-            self._advance(settle_steps)
-            bar.update(settle_steps)
-            measure_start = self.measure_start = self.step_count * self.dt
-            energy_start = self.energies()
-            self.base_work = self.dissipated = 0.0
-            self.base_log.drain()  # episodes that ended while settling are not measured
-            for diagnostic in self.diagnostics:
-                diagnostic.begin(self)
-            writer.write_frame(self._frame())
-            for _ in range(intervals):
-                record = self._measure_interval(interval_steps)
+            if not resume:
+                self.integrator.start(self.state.position, self.state.velocity, 0.0, self.dt, self.forces)
+                self.registry.call("granflow_run_start", simulation=self)
+            while self.step_count < plan.settle_steps:
+                steps = min(plan.settle_steps - self.step_count, plan.checkpoint_steps)
+                self._advance(steps)
+                bar.update(steps)
+                self._checkpoint_if_due(path, writer, plan)
+            if self.intervals_done is None:
+                self._begin_measurement(writer)
+            while self.intervals_done < plan.intervals and not self._stop_requested():
+                record = self._measure_interval(plan.interval_steps)
+                self.intervals_done += 1
                 writer.write_frame(self._frame())
                 for diagnostic in self.diagnostics:
                     diagnostic.record(record)
-                bar.update(interval_steps)
-                if any(diagnostic.should_stop() for diagnostic in self.diagnostics):
-                    break
-            summary = self._summary(measure_start, energy_start)
+                bar.update(plan.interval_steps)
+                self._checkpoint_if_due(path, writer, plan)
+            summary = self._summary(self.measure_start, self.energy_start)
             writer.write_summary(summary)
             self.registry.call("granflow_run_end", simulation=self, summary=summary)
             return {name: variable.value for name, variable in summary.items()}
         finally:
             bar.close()
             writer.close()
+
+    def _plan(self):
+        run, dt = self.config.run, self.dt
+        interval_steps = max(1, round(self.config.output.interval / dt))
+        every = self.config.output.checkpoint_interval
+        return RunPlan(settle_steps=round(run.settle / dt), interval_steps=interval_steps,
+                       intervals=max(1, round(run.duration / (interval_steps * dt))),
+                       checkpoint_steps=max(1, round(every / dt)) if every else 2**62)
+
+    def _begin_measurement(self, writer):
+        self.measure_start = self.step_count * self.dt
+        self.energy_start = self.energies()
+        self.base_work = self.dissipated = 0.0
+        self.base_log.drain()  # episodes that ended while settling are not measured
+        for diagnostic in self.diagnostics:
+            diagnostic.begin(self)
+        writer.write_frame(self._frame())
+        self.intervals_done = 0
+
+    def _stop_requested(self):
+        return self.intervals_done > 0 and any(diagnostic.should_stop() for diagnostic in self.diagnostics)
+
+    def _checkpoint_if_due(self, path, writer, plan):
+        if self.step_count - self.checkpoint_step >= plan.checkpoint_steps:
+            write_checkpoint(path, self._checkpoint_state(writer.frames))
+            self.checkpoint_step = self.step_count
+
+    def _checkpoint_state(self, frames):
+        return {"config": self.config.to_dict(), "frames": frames, "step_count": self.step_count,
+                "position": self.state.position.copy(), "velocity": self.state.velocity.copy(),
+                "integrator": self.integrator.history(), "rng": self.rng.bit_generator.state,
+                "stepper": self.stepper.checkpoint(), "base_log": self.base_log.checkpoint(),
+                "accumulators": (self.base_work, self.dissipated, self.measure_start, self.energy_start,
+                                 self.intervals_done),
+                "diagnostics": [diagnostic.checkpoint() for diagnostic in self.diagnostics]}
+
+    def _restore(self, saved):
+        difference = first_difference(_without_output_path(saved["config"]), _without_output_path(self.config.to_dict()))
+        if difference is not None:
+            raise ConfigError(difference, "differs from the run being resumed (its checkpoint has another value)")
+        self.step_count = self.checkpoint_step = saved["step_count"]
+        self.state.position[:] = saved["position"]
+        self.state.velocity[:] = saved["velocity"]
+        self.state.t = self.step_count * self.dt
+        self.integrator.restore(saved["integrator"])
+        self.rng.bit_generator.state = saved["rng"]
+        self.stepper.restore(saved["stepper"])
+        self.base_log.restore(saved["base_log"])
+        self.base_work, self.dissipated, self.measure_start, self.energy_start, self.intervals_done = \
+            saved["accumulators"]
+        if self.intervals_done is not None:
+            for diagnostic, state in zip(self.diagnostics, saved["diagnostics"]):
+                diagnostic.begin(self)
+                diagnostic.restore(state)
 
     def _measure_interval(self, steps):
         start, work, dissipated = self.step_count * self.dt, self.base_work, self.dissipated
@@ -192,6 +270,11 @@ class Simulation:
         for diagnostic in self.diagnostics:
             summary.update(diagnostic.results())
         return summary
+
+
+def _without_output_path(config_dict):
+    """A resolved config minus ``output.path`` (a resumed run may be pointed at its file by -o)."""
+    return {**config_dict, "output": {k: v for k, v in config_dict["output"].items() if k != "path"}}
 
 
 def _progress_bar(total, progress):

@@ -6,6 +6,8 @@ def add_arguments(parser):
     add_config_arguments(parser)
     parser.add_argument("-o", "--output", help="output file (default: output.path of the config)")
     parser.add_argument("--progress", action="store_true", default=None, help="show a progress bar (default: on a terminal)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue from the output's last checkpoint, appending to the same file")
 
 
 def main(args):
@@ -14,7 +16,7 @@ def main(args):
     config = load_from_args(args)
     simulation = Simulation(config)
     output = args.output or config.output.path
-    summary = simulation.run(output=output, progress=args.progress)
+    summary = simulation.run(output=output, progress=args.progress, resume=args.resume)
     print(f"wrote {output}: {simulation.step_count} steps of dt = {simulation.dt:.4g} s ({simulation.backend})")
     for line in summary_lines(summary):
         print(f"  {line}")

@@ -74,6 +74,8 @@ class OutputSection:
     interval: float = number(1e-3, doc="time between output frames (and flushes), s", minimum=0,
                              exclusive_minimum=True)
     format: str = text("netcdf", doc="writer component name")
+    checkpoint_interval: float = number(None, doc="simulated time between checkpoints, s (none: no checkpoints)",
+                                        minimum=0, exclusive_minimum=True, optional=True)
 
 
 @attrs.frozen

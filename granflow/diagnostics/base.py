@@ -6,6 +6,7 @@ output interval's record (``record``: the interval's accumulators and the base-c
 the kernel logged in it), and returns its results as ``Variable`` objects (``results``).
 Diagnostics see per-interval data only; per-step work stays inside the kernel's accumulators.
 """
+import copy
 from typing import ClassVar
 
 import attrs
@@ -41,3 +42,13 @@ class Diagnostic:
     def results(self):
         """A dict of name -> Variable, written as summary variables at the end of the run."""
         return {}
+
+    def checkpoint(self):
+        """The diagnostic's accumulated state (its non-parameter attrs fields; for checkpoints)."""
+        return {f.name: copy.deepcopy(getattr(self, f.name)) for f in attrs.fields(type(self))
+                if not f.init and f.name != "_simulation"}
+
+    def restore(self, state):
+        """Reload a state from ``checkpoint()`` (after ``begin``)."""
+        for name, value in state.items():
+            setattr(self, name, value)

@@ -6,14 +6,19 @@ class Writer:
     """Base class of output writers; one instance per run.
 
     ``open(path, layout)`` creates the file (``layout`` describes grains and global attributes),
-    ``write_frame(frame)`` appends one output frame and makes it durable, ``write_summary(vars)``
-    writes the summary variables, ``close()`` closes the file; closing twice is harmless.
+    ``reopen(path, frames)`` opens an existing one to continue after its first ``frames`` frames
+    (a resumed run), ``write_frame(frame)`` appends one output frame and makes it durable,
+    ``write_summary(vars)`` writes the summary variables, ``close()`` closes the file; closing
+    twice is harmless. ``frames`` is the number of frames written so far.
     """
 
     name: ClassVar[str]
     extension: ClassVar[str] = ""
 
     def open(self, path, layout):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def reopen(self, path, frames):  # pragma: no cover - abstract
         raise NotImplementedError
 
     def write_frame(self, frame):  # pragma: no cover - abstract

@@ -48,6 +48,15 @@ class NetcdfWriter(Writer):
         ds.sync()
         self.dataset = ds
 
+    def reopen(self, path, frames):
+        try:
+            self.dataset = netCDF4.Dataset(path, "a")
+        except OSError as exc:
+            from granflow.errors import InputError
+
+            raise InputError(f"{path}: cannot reopen the output to resume: {exc}") from None
+        self.frames = frames  # frames written after the checkpoint are written again, identically
+
     def write_frame(self, frame):
         ds, k = self.dataset, self.frames
         for name in FRAME_VARIABLES:
@@ -66,6 +75,9 @@ class NetcdfWriter(Writer):
                 if dim not in ds.dimensions:
                     ds.createDimension(dim, size)
             dtype = "i4" if np.issubdtype(value.dtype, np.integer) else "f8"
+            if name in ds.variables:  # a resumed run that had already finished: the same values again
+                ds[name][...] = value
+                continue
             target = _define(ds, name, variable.dims, variable.units, variable.long_name, dtype)
             if empty:
                 target.comment = "no entries in this run (the one element is missing)"

@@ -81,3 +81,15 @@ class BaseContactLog:
         table = np.concatenate([t for _, t in self._drained]) if self._drained else np.zeros((0, len(EPISODE_FIELDS)))
         self._drained = []
         return {"grain": grains, **{name: table[:, k] for k, name in enumerate(EPISODE_FIELDS)}}
+
+    def checkpoint(self):
+        """The log's state (open episodes and ended ones not yet drained), for checkpoints."""
+        self.spill()
+        return {"touching": self.touching.copy(), "open": self.open.copy(), "drained": list(self._drained)}
+
+    def restore(self, state):
+        """Reload a state from ``checkpoint()``."""
+        self.touching[:] = state["touching"]
+        self.open[:] = state["open"]
+        self._drained = list(state["drained"])
+        self.count[0] = 0

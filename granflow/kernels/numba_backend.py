@@ -158,6 +158,22 @@ class NumbaStepper:
         return self.kernels.run_gear(chunk, s.dt, times, z_b, u_b, integrator._r, alpha, pascal, st.position,
                                      st.velocity, *common)
 
+    def checkpoint(self):
+        """The pair list, counters and the last force evaluation's results, for checkpoints."""
+        pairs = max(0, int(self.counts[0]))
+        return {"first": self.first[:pairs].copy(), "second": self.second[:pairs].copy(),
+                "reference": self.reference.copy(), "counts": self.counts.copy(), "out": self.out.copy(),
+                "base": (self.base_position, self.base_velocity)}
+
+    def restore(self, state):
+        """Reload a state from ``checkpoint()``."""
+        pairs = len(state["first"])
+        self.first[:pairs], self.second[:pairs] = state["first"], state["second"]
+        self.reference[:] = state["reference"]
+        self.counts[:] = state["counts"]
+        self.out[:] = state["out"]
+        self.base_position, self.base_velocity = state["base"]
+
     def _describe_worst(self):
         kind, a, b = int(self.out[3]), int(self.out[4]), int(self.out[5])
         return (f"grains {a} and {b}", f"grain {a} and the side wall", f"grain {a} and the base")[kind]

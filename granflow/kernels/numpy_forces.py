@@ -4,6 +4,8 @@ Sign conventions: an overlap δ > 0 means contact; its rate dδ/dt > 0 means app
 returns a repulsive force magnitude ≥ 0 along the contact normal. The base is the plane
 z = z_b(t) (normal +z), the side wall the cylinder ρ = R (normal −ρ̂, towards the axis).
 """
+import copy
+
 import attrs
 import numpy as np
 
@@ -179,3 +181,20 @@ class NumpyStepper:
         finally:
             forces.log = None
             s.state.t = s.step_count * dt
+
+    _LAST_EVALUATION = ("base_force", "base_velocity", "base_position", "dissipation_power", "elastic_energy",
+                        "max_overlap_ratio", "worst")
+
+    def checkpoint(self):
+        """The pair list and the last force evaluation's results, for checkpoints."""
+        n = self.forces.neighbours
+        return {"pairs": (n.first.copy(), n.second.copy(), None if n.reference is None else n.reference.copy(),
+                          n.builds),
+                "last": {name: copy.deepcopy(getattr(self.forces, name)) for name in self._LAST_EVALUATION}}
+
+    def restore(self, state):
+        """Reload a state from ``checkpoint()``."""
+        n = self.forces.neighbours
+        n.first, n.second, n.reference, n.builds = state["pairs"]
+        for name, value in state["last"].items():
+            setattr(self.forces, name, value)

@@ -1,0 +1,65 @@
+"""Checkpoints: the complete state of a run, written atomically beside its output file.
+
+A checkpoint is one pickle file ``OUTPUT.checkpoint`` holding the resolved config, the time step
+count, positions and velocities, the integrator's history, the RNG state, the stepper's pair
+list, every accumulator (base work, dissipation, the episode log) and every diagnostic's state.
+It is written to a temporary file, flushed to disk and renamed over the previous one, so a crash
+while writing leaves the previous checkpoint intact.
+"""
+import os
+import pickle
+from pathlib import Path
+
+from granflow.errors import InputError
+
+FORMAT_VERSION = 1
+
+
+def checkpoint_path(output):
+    """The checkpoint file of an output file."""
+    return Path(f"{output}.checkpoint")
+
+
+def write_checkpoint(output, state):
+    """Write ``state`` (a dict) as the checkpoint of ``output``, atomically."""
+    path = checkpoint_path(output)
+    temporary = path.with_name(path.name + ".tmp")
+    with open(temporary, "wb") as handle:
+        pickle.dump({"format": FORMAT_VERSION, **state}, handle, protocol=pickle.HIGHEST_PROTOCOL)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(temporary, path)
+
+
+def read_checkpoint(output):
+    """The state dict of ``output``'s checkpoint; InputError if there is none or it is unreadable."""
+    path = checkpoint_path(output)
+    try:
+        with open(path, "rb") as handle:
+            state = pickle.load(handle)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no checkpoint to resume from (was output.checkpoint_interval set?)") from None
+    except (OSError, pickle.UnpicklingError, EOFError) as exc:
+        raise InputError(f"{path}: unreadable checkpoint: {exc}") from None
+    if state.get("format") != FORMAT_VERSION:
+        raise InputError(f"{path}: checkpoint format {state.get('format')!r}, expected {FORMAT_VERSION}")
+    return state
+
+
+def first_difference(a, b, path=""):
+    """The dotted key path of the first difference between two nested plain-data values, or None."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in list(a) + [k for k in b if k not in a]:
+            if key not in a or key not in b:
+                return f"{path}.{key}" if path else str(key)
+            found = first_difference(a[key], b[key], f"{path}.{key}" if path else str(key))
+            if found:
+                return found
+        return None
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        for k, (x, y) in enumerate(zip(a, b)):
+            found = first_difference(x, y, f"{path}.{k}")
+            if found:
+                return found
+        return None
+    return None if a == b else (path or "(root)")

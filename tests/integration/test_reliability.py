@@ -1,0 +1,107 @@
+"""Checkpoints, exact resume after kill -9, crash-safe output, plugin import failures."""
+import os
+import signal
+import subprocess
+import sys
+import time
+import types
+
+import numpy as np
+import pytest
+
+import granflow.io.checkpoint as checkpoint
+import granflow.registry
+from granflow.cli import main
+from tests.conftest import CONFIGS
+
+PAPER = str(CONFIGS / "sheikh2015.yaml")
+RUN = ["--set", "run.settle=0.2", "--set", "run.duration=1.5", "--set", "output.checkpoint_interval=0.05",
+       "--set", "output.interval=2e-3"]
+
+
+def run_cli(*argv):
+    return subprocess.Popen([sys.executable, "-m", "granflow.cli", "run", PAPER, *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
+    import xarray as xr
+
+    whole, killed = tmp_path / "whole.nc", tmp_path / "killed.nc"
+    assert run_cli("-o", str(whole), *RUN).wait() == 0
+    process = run_cli("-o", str(killed), *RUN)
+    target = checkpoint.checkpoint_path(killed)
+    deadline = time.time() + 120
+    while not target.exists() and time.time() < deadline:  # settle checkpoints come first
+        time.sleep(0.01)
+    while time.time() < deadline:  # wait until the measurement has checkpointed at least once
+        if target.exists() and checkpoint.read_checkpoint(killed)["accumulators"][4]:
+            break
+        time.sleep(0.01)
+    still_running = process.poll() is None
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    assert still_running, "the run ended before it could be killed"
+    with xr.open_dataset(killed) as partial:  # crash-safe: the file opens with every flushed frame
+        assert partial.time.size >= 2 and "mean_heat_flux" not in partial
+    assert main(["run", PAPER, "-o", str(killed), *RUN, "--resume"]) == 0
+    with xr.open_dataset(whole) as a, xr.open_dataset(killed) as b:
+        assert a.time.size == b.time.size
+        for name in a.variables:
+            assert np.array_equal(a[name].values, b[name].values, equal_nan=True), name
+
+
+def test_resume_with_a_different_config_names_the_key(tmp_path, capsys):
+    out = tmp_path / "run.nc"
+    short = ["--set", "run.settle=0", "--set", "run.duration=0.02", "--set", "output.checkpoint_interval=0.01"]
+    assert main(["run", PAPER, "-o", str(out), *short]) == 0
+    capsys.readouterr()
+    assert main(["run", PAPER, "-o", str(out), *short, "--set", "driver.frequency=50", "--resume"]) == 2
+    err = capsys.readouterr().err
+    assert "driver.frequency" in err and err.count("\n") == 1
+
+
+def test_resume_without_checkpoint_is_bad_input(tmp_path, capsys):
+    assert main(["run", PAPER, "-o", str(tmp_path / "none.nc"), "--resume"]) == 2
+    assert "no checkpoint" in capsys.readouterr().err
+
+
+def test_interrupted_checkpoint_write_keeps_the_previous_one(tmp_path, monkeypatch):
+    out = tmp_path / "x.nc"
+    checkpoint.write_checkpoint(out, {"value": 1})
+
+    def torn_dump(obj, handle, protocol):
+        handle.write(b"\x80\x05partial")
+        raise OSError("disk full")  # the process dies in the middle of the write
+
+    monkeypatch.setattr(checkpoint.pickle, "dump", torn_dump)
+    with pytest.raises(OSError):
+        checkpoint.write_checkpoint(out, {"value": 2})
+    monkeypatch.undo()
+    assert checkpoint.read_checkpoint(out)["value"] == 1
+
+
+def test_plugin_that_fails_to_import_is_named(monkeypatch, capsys):
+    def broken_load():
+        raise ImportError("No module named 'fancy_dem'")
+
+    entry = types.SimpleNamespace(name="fancy", value="fancy_dem.plugin", load=broken_load,
+                                  dist=types.SimpleNamespace(name="granflow-fancy"))
+    monkeypatch.setattr(granflow.registry, "entry_points", lambda group: [entry])
+    granflow.registry.get_registry.cache_clear()
+    try:
+        assert main(["plugins"]) == 2
+    finally:
+        granflow.registry.get_registry.cache_clear()
+    err = capsys.readouterr().err
+    assert "'fancy'" in err and "fancy_dem.plugin" in err and "granflow-fancy" in err and err.count("\n") == 1
+
+
+def test_duplicate_component_name_is_an_error():
+    from granflow.contact import Hertz
+    from granflow.errors import PluginError
+    from granflow.hookspecs import hookimpl
+
+    plugin = types.SimpleNamespace(granflow_contact_laws=hookimpl(lambda: [Hertz]))
+    with pytest.raises(PluginError, match="duplicate contact law name 'hertz'"):
+        granflow.registry.build_registry(extra_plugins=[plugin])
