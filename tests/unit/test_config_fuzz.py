@@ -71,5 +71,8 @@ def test_malformed_config_is_one_line_naming_the_key(tmp_path_factory, capsys, m
     captured = capsys.readouterr()
     lines = captured.err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and "Traceback" not in captured.err, (mutation, captured.err)
-    where = str(target) if kind == "yaml" else path
-    assert where in lines[0], (mutation, lines[0])
+    if kind == "yaml":
+        assert str(target) in lines[0], (mutation, lines[0])
+    else:  # the full key path, or its section and the key's name ("driver: give exactly one of rms_velocity ...")
+        section, _, key = path.rpartition(".")
+        assert path in lines[0] or (section in lines[0] and key in lines[0]), (mutation, lines[0])
