@@ -9,8 +9,16 @@ import warnings
 
 from granflow.errors import InputError, NumericalError
 
-COMMANDS = ("run", "validate", "plugins", "impact", "single-particle", "bench")
-"""Subcommand modules in granflow.commands, each with ``add_arguments(parser)`` and ``main(args)``."""
+COMMANDS = {
+    "run": "run a config: settle, measure, write a netCDF file and print the summary",
+    "validate": "validate a config and print it resolved, with calibrated dampings",
+    "plugins": "list every registered component by kind, with the package it came from",
+    "impact": "integrate one binary impact: restitution, contact time, maximum overlap",
+    "single-particle": "the single-particle analysis (paper eq. 2-6): sweeps, trajectories, phase maps",
+    "bench": "time the step loop: us per step for the paper's bed and wider beds",
+}
+"""Subcommands and their one-line help. Each is a module in granflow.commands with
+``add_arguments(parser)`` and ``main(args)``; only the one being run is imported."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -20,19 +28,22 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message} (see `{self.prog} --help`)")
 
 
-def build_parser():
+def build_parser(wanted=None):
+    """The argument parser; with ``wanted`` (a command name), only that command's module is
+    imported and given its arguments (the others are listed with their help)."""
     import importlib
 
-    parser = _Parser(prog="granflow", description="DEM of vibrated granular beds")
     from granflow import __version__
 
+    parser = _Parser(prog="granflow", description="DEM of vibrated granular beds")
     parser.add_argument("--version", action="version", version=f"granflow {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for name in COMMANDS:
-        module = importlib.import_module(f"granflow.commands.{name.replace('-', '_')}")
-        command = sub.add_parser(name, help=module.__doc__.splitlines()[0], description=module.__doc__)
-        module.add_arguments(command)
-        command.set_defaults(handler=module.main)
+    for name, help_text in COMMANDS.items():
+        command = sub.add_parser(name, help=help_text, description=help_text)
+        if wanted in (None, name):
+            module = importlib.import_module(f"granflow.commands.{name.replace('-', '_')}")
+            module.add_arguments(command)
+            command.set_defaults(handler=module.main)
     return parser
 
 
@@ -40,7 +51,9 @@ def main(argv=None):
     """Entry point of the console script; returns the exit code."""
     warnings.showwarning = _one_line_warning
     try:
-        args = build_parser().parse_args(argv)
+        argv = sys.argv[1:] if argv is None else list(argv)
+        wanted = next((arg for arg in argv if not arg.startswith("-")), None)
+        args = build_parser(wanted if wanted in COMMANDS else None).parse_args(argv)
         return args.handler(args) or 0
     except InputError as exc:
         print(f"granflow: error: {exc}", file=sys.stderr)

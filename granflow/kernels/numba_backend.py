@@ -42,12 +42,12 @@ def _header(law_classes):
         unpacked = "".join(f", p[{k}]" for k in range(len(names)))
         lines += [
             f"from {cls.__module__} import {cls.__qualname__} as _{tag}_LAW",
-            f"_{tag}_normal_force = njit(error_model='numpy')(_{tag}_LAW.normal_force)",
-            f"_{tag}_elastic_energy = njit(error_model='numpy')(_{tag}_LAW.elastic_energy)",
-            "@njit(inline='always', error_model='numpy')",
+            f"_{tag}_normal_force = njit(cache=True, error_model='numpy')(_{tag}_LAW.normal_force)",
+            f"_{tag}_elastic_energy = njit(cache=True, error_model='numpy')(_{tag}_LAW.elastic_energy)",
+            "@njit(cache=True, inline='always', error_model='numpy')",
             f"def {tag}_FORCE(overlap, rate, p):",
             f"    return _{tag}_normal_force(overlap, rate{unpacked})",
-            "@njit(inline='always', error_model='numpy')",
+            "@njit(cache=True, inline='always', error_model='numpy')",
             f"def {tag}_ENERGY(overlap, p):",
             f"    return _{tag}_elastic_energy(overlap{unpacked})",
         ]
