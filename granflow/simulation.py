@@ -32,7 +32,8 @@ class IntervalRecord:
 
     ``start``/``end`` in s; ``base_work`` (J) the exact work the base did on the grains,
     Σ F_z u_b dt over the interval's steps; ``dissipated`` (J) the work of all contact damping;
-    ``steps`` the number of time steps; ``episodes`` the grain–base contact episodes that ended
+    ``energy`` (J) the bed's kinetic, potential and elastic energy at its end; ``steps`` the
+    number of time steps; ``episodes`` the grain–base contact episodes that ended
     in it (see ``granflow.kernels.base_contacts``); ``state`` the ParticleState at its end.
     """
 
@@ -40,6 +41,7 @@ class IntervalRecord:
     end: float
     base_work: float
     dissipated: float
+    energy: float
     steps: int
     episodes: dict
     state: object
@@ -223,7 +225,8 @@ class Simulation:
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
         return IntervalRecord(start, self.step_count * self.dt, self.base_work - work,
-                              self.dissipated - dissipated, steps, self.base_log.drain(), self.state)
+                              self.dissipated - dissipated, sum(self.energies()), steps, self.base_log.drain(),
+                              self.state)
 
     def _advance(self, steps):
         self.stepper.advance(steps)

@@ -12,8 +12,16 @@ from granflow.diagnostics.blocking import block_average
 @attrs.define
 class HeatFlux(Diagnostic):
     """Mean heat flux q = <Σ_i F_z,i u_b> / (π R²) in W m⁻² over the measurement, from the exact
-    work the base did in each output interval (summed inside the step), with a block-averaging
-    standard error; the number of grain–base contact episodes it rests on.
+    work the base did in each output interval (summed inside the step), with its standard error;
+    the number of grain–base contact episodes it rests on.
+
+    The standard error. The per-interval work is anticorrelated over every block length a run
+    reaches (the bed's energy E is bounded: a burst of input is followed by a lull), so block
+    averaging of the work itself finds no plateau. By the energy balance W = D + ΔE, the mean
+    flux is the mean dissipation rate plus the bounded term ΔE/(T A), and the per-interval
+    dissipation has a clean block-averaging plateau (block length doubled until the block means
+    decorrelate). The flux's standard error is that of the mean dissipation rate with the
+    bounded term, √2 std(E)/(T A), added in quadrature.
 
     ``target_stderr`` (relative, optional) stops the run once the standard error has fallen
     below it, after at least ``min_cycles`` base periods; ``run.duration`` stays the ceiling.
@@ -26,6 +34,8 @@ class HeatFlux(Diagnostic):
     _area: float = attrs.field(default=0.0, init=False)
     _period: float = attrs.field(default=math.inf, init=False)
     _flux: list = attrs.field(factory=list, init=False)
+    _dissipation: list = attrs.field(factory=list, init=False)
+    _energy: list = attrs.field(factory=list, init=False)
     _elapsed: float = attrs.field(default=0.0, init=False)
     _episodes: int = attrs.field(default=0, init=False)
 
@@ -36,12 +46,17 @@ class HeatFlux(Diagnostic):
     def record(self, interval):
         duration = interval.end - interval.start
         self._flux.append(interval.base_work / duration / self._area)
+        self._dissipation.append(interval.dissipated / duration / self._area)
+        self._energy.append(interval.energy)
         self._elapsed += duration
         self._episodes += len(interval.episodes["grain"])
 
     def estimate(self):
-        """The BlockEstimate of the mean flux so far (W m⁻²)."""
-        return block_average(self._flux)
+        """The BlockEstimate of the mean flux so far (W m⁻²; see the class docstring)."""
+        dissipation = block_average(self._dissipation)
+        bounded = math.sqrt(2.0) * np.std(self._energy) / (self._elapsed * self._area) if self._energy else math.nan
+        return attrs.evolve(dissipation, mean=float(np.mean(self._flux)) if self._flux else math.nan,
+                            stderr=math.hypot(dissipation.stderr, bounded))
 
     def should_stop(self):
         if self.target_stderr is None or self._elapsed < self.min_cycles * self._period:
@@ -55,7 +70,8 @@ class HeatFlux(Diagnostic):
         return {
             "mean_heat_flux": Variable(estimate.mean, "W m-2", "mean heat flux injected by the base per unit base area"),
             "mean_heat_flux_stderr": Variable(estimate.stderr, "W m-2",
-                                              "standard error of mean_heat_flux (block averaging)"),
+                                              "standard error of mean_heat_flux (block-averaged dissipation "
+                                              "plus the bounded energy term)"),
             "heat_flux_block_length": Variable(estimate.block_length * interval, "s",
                                                "block length chosen for the standard error"),
             "heat_flux_blocks": Variable(estimate.blocks, "1", "number of blocks behind the standard error"),

@@ -109,3 +109,24 @@ def test_type_fractions_and_flux_shares():
     assert results["heat_flux_share_type_I"].value == pytest.approx(0.75)
     assert results["heat_flux_by_phase"].value.sum() * 1.0 * fake_simulation().base_area == pytest.approx(4e-7)
     assert results["interaction_type"].attributes["flag_meanings"] == "type_I type_II extended_type_II"
+
+
+def test_heat_flux_error_sees_through_the_anticorrelated_work():
+    from granflow.diagnostics import HeatFlux
+
+    rng = np.random.default_rng(3)
+    n, sigma = 4000, 2.0
+    dissipation = rng.normal(10.0, sigma, n)  # J per 1 s interval, independent
+    energy = rng.uniform(0.0, 50.0, n + 1)  # a bounded bed energy, J
+    work = dissipation + np.diff(energy)  # the energy balance, interval by interval
+    diagnostic = HeatFlux()
+    diagnostic.begin(types.SimpleNamespace(base_area=1.0, driver=types.SimpleNamespace(period=0.1)))
+    for k in range(n):
+        diagnostic.record(types.SimpleNamespace(start=k, end=k + 1.0, base_work=work[k], dissipated=dissipation[k],
+                                                energy=energy[k + 1], episodes={"grain": np.zeros(0)}))
+    estimate = diagnostic.estimate()
+    naive = np.std(work, ddof=1) / math.sqrt(n)  # ~7 times too large here
+    assert estimate.mean == pytest.approx(work.mean())
+    assert estimate.stderr == pytest.approx(sigma / math.sqrt(n), rel=0.2)
+    assert naive > 3 * estimate.stderr
+    assert abs(estimate.mean - 10.0) < 3 * estimate.stderr
