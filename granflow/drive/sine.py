@@ -59,9 +59,10 @@ class Sine(Driver):
         return self.a * self.omega
 
     def motion(self, t):
-        arg = self.omega * np.asarray(t, dtype=float) + self.phase_offset
+        a, omega = self.a, self.omega
+        arg = omega * np.asarray(t, dtype=float) + self.phase_offset
         s, c = np.sin(arg), np.cos(arg)
-        return self.a * (1.0 - s), -self.a * self.omega * c, self.a * self.omega**2 * s
+        return a * (1.0 - s), -a * omega * c, a * omega**2 * s
 
     def phase(self, t):
         return np.mod(self.omega * np.asarray(t, dtype=float) + self.phase_offset, 2.0 * math.pi)

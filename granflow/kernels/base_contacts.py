@@ -30,6 +30,8 @@ class BaseContactLog:
         """Update from one force evaluation at time t (numpy kernel): overlaps (m), grains'
         vertical velocities (m/s), the base velocity (m/s) and the base forces (N)."""
         touch = overlap > 0.0
+        if not touch.any() and not self.touching.any():
+            return  # nothing touches the base, nothing did: the common case in a fluidised bed
         new = np.flatnonzero(touch & (self.touching == 0))
         if new.size:
             self.open[new] = np.column_stack([np.full(new.size, t), grain_velocity[new],
