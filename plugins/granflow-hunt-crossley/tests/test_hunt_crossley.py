@@ -70,6 +70,27 @@ def test_yaml_calibrates_alpha_for_every_pair_type():
         assert isinstance(law, HuntCrossley) and restitution(law.alpha, 0.54) == pytest.approx(e, abs=3e-4)
 
 
+def test_paper_bed_runs_with_hunt_crossley_on_every_pair_type(tmp_path):
+    """The 40-grain bed, long enough for the grains to fall onto the base (~0.05-0.1 s)."""
+    import importlib.util
+
+    from granflow.simulation import Simulation
+
+    overrides = [f"contacts.{pair}={{type: hunt_crossley, stiffness: {STIFFNESS}, restitution: {e}, "
+                 f"reference_velocity: 0.54}}" for pair, (e, _) in PAPER_RESTITUTIONS.items()]
+    config = granflow.load_config(CONFIGS / "sheikh2015.yaml", overrides + [
+        "run.settle=0.05", "run.duration=0.05", "diagnostics=[{type: heat_flux}]"])
+    assert config.grains.count == 40
+    assert all(isinstance(config.contacts[pair].law, HuntCrossley) for pair in PAPER_RESTITUTIONS)
+    simulation = Simulation(config)
+    summary = simulation.run(output=tmp_path / "bed.nc", progress=False)
+    # the compiled kernel, specialised to the plugin's law (no fallback to numpy)
+    assert simulation.backend == ("numba" if importlib.util.find_spec("numba") else "numpy")
+    assert summary["grain_base_collisions"] > 0 and summary["total_base_work"] > 0
+    assert summary["mean_heat_flux"] > 0 and summary["total_dissipated_energy"] > 0
+    assert abs(summary["energy_balance_residual"]) < 1e-2
+
+
 @pytest.mark.parametrize("value, message", [(-1.0, "must be >= 0"), ("soft", "must be a number")])
 def test_bad_alpha_names_the_key(value, message):
     with pytest.raises(ConfigError, match=rf"^contacts.grain_grain.alpha: {message}"):

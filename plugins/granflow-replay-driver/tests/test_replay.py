@@ -153,6 +153,22 @@ def test_bed_runs_with_the_replayed_base(tmp_path):
     assert np.abs(z - SINE.motion(t)[0])[1:].max() < 1e-4 * SINE.a
 
 
+def test_paper_bed_is_driven_by_the_replayed_base(tmp_path):
+    """The 40-grain bed, long enough for the grains to fall onto the replayed base (~0.05-0.1 s)."""
+    from granflow.simulation import Simulation
+
+    config = granflow.load_config(PAPER_CONFIG, [f"driver={{type: replay, path: {DISPLACEMENT}, periodic: true}}",
+                                                 "run.settle=0.05", "run.duration=0.05",
+                                                 "diagnostics=[{type: heat_flux}]"])
+    assert config.grains.count == 40 and isinstance(config.driver, Replay)
+    simulation = Simulation(config)
+    summary = simulation.run(output=tmp_path / "bed.nc", progress=False)
+    assert summary["grain_base_collisions"] > 0 and summary["total_base_work"] > 0
+    assert summary["mean_heat_flux"] > 0 and summary["total_dissipated_energy"] > 0
+    assert abs(summary["energy_balance_residual"]) < 1e-2
+    assert summary["replay_stroke"] == pytest.approx(SINE.stroke, rel=1e-4)
+
+
 def test_run_longer_than_a_non_periodic_record_is_refused(tmp_path):
     config = granflow.load_config(PAPER_CONFIG, [f"driver={{type: replay, path: {DISPLACEMENT}}}",
                                                  "run.duration=0.05", "run.settle=0"])

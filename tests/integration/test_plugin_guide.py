@@ -1,0 +1,139 @@
+"""The plugin guide's example distribution, as printed in docs/plugins.md, installs and runs.
+
+Every fenced code block of the guide whose preceding paragraph starts with a backquoted path
+(``granflow-my-law/setup.cfg`` ...) is a file of the example. The test writes those files out,
+pip-installs the distribution into a directory of its own, and runs granflow in a subprocess that
+has only that directory added to its path: ``granflow plugins`` must list the law with its
+distribution's name, and ``granflow run`` must run the paper's bed with it, on the compiled backend
+(a fresh kernel cache, so the law is compiled) and on numpy.
+"""
+import configparser
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+GUIDE = ROOT / "docs" / "plugins.md"
+PAPER_CONFIG = ROOT / "configs" / "sheikh2015.yaml"
+LAW = "tsuji"
+"""The example law's ``name``, as the guide uses it in YAML."""
+LAW_CLASS = "granflow_my_law.law.Tsuji"
+
+_FENCE = re.compile(r"^```[^\n`]*\n(.*?)^```[ \t]*$", re.S | re.M)
+_PATH = re.compile(r"`([\w.-]+(?:/[\w.-]+)+)`")
+
+
+def guide_files(text):
+    """``{path: content}`` of the fenced blocks whose preceding paragraph starts with a
+    backquoted path and ends with a colon."""
+    files = {}
+    for match in _FENCE.finditer(text):
+        before = text[:match.start()].rstrip("\n")
+        paragraph = before[before.rfind("\n\n") + 2:] if "\n\n" in before else before
+        named = _PATH.match(paragraph)
+        if named and paragraph.rstrip().endswith(":"):
+            path = named.group(1)
+            assert path not in files, f"{path} is named twice in {GUIDE.name}"
+            files[path] = match.group(1)
+    return files
+
+
+def test_guide_names_every_file_of_the_example():
+    files = guide_files(GUIDE.read_text(encoding="utf-8"))
+    assert {Path(p).parts[0] for p in files} == {"granflow-my-law"}, sorted(files)
+    assert set(files) >= {"granflow-my-law/pyproject.toml", "granflow-my-law/setup.cfg",
+                          "granflow-my-law/granflow_my_law/__init__.py",
+                          "granflow-my-law/granflow_my_law/plugin.py",
+                          "granflow-my-law/granflow_my_law/law.py"}, sorted(files)
+
+
+def _offline_build_possible():
+    """Whether setuptools here can build a wheel without fetching anything: it needs the
+    ``wheel`` package, or setuptools >= 70.1 (which has ``bdist_wheel`` itself)."""
+    return importlib.util.find_spec("setuptools") is not None and (
+        importlib.util.find_spec("wheel") is not None
+        or importlib.util.find_spec("setuptools.command.bdist_wheel") is not None)
+
+
+def _pip_install(source, target):
+    command = [sys.executable, "-m", "pip", "install", "--no-deps", "--no-input", "--quiet", "--target",
+               str(target), str(source)]
+    if _offline_build_possible():
+        command.insert(4, "--no-build-isolation")  # offline: this environment's setuptools builds it
+    # otherwise pip builds in isolation, fetching the guide's build requirements (setuptools>=64,
+    # wheel) from the configured index: a venv made by python3.11 -m venv has setuptools 65.5 and
+    # no wheel, which cannot build a wheel
+    result = subprocess.run(command, capture_output=True, text=True, timeout=240)
+    assert result.returncode == 0, f"{' '.join(command)}\n{result.stdout}\n{result.stderr}"
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(site directory, distribution name, the environment a granflow subprocess runs in)."""
+    tmp = tmp_path_factory.mktemp("plugin_guide")
+    for path, content in guide_files(GUIDE.read_text(encoding="utf-8")).items():
+        (tmp / path).parent.mkdir(parents=True, exist_ok=True)
+        (tmp / path).write_text(content, encoding="utf-8")
+    setup = configparser.ConfigParser()
+    setup.read(tmp / "granflow-my-law" / "setup.cfg", encoding="utf-8")
+    site = tmp / "site"
+    _pip_install(tmp / "granflow-my-law", site)
+    env = dict(os.environ, GRANFLOW_CACHE_DIR=str(tmp / "cache"),
+               PYTHONPATH=os.pathsep.join([str(site), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    return site, setup["metadata"]["name"], env
+
+
+def granflow(env, cwd, *args):
+    result = subprocess.run([sys.executable, "-m", "granflow.cli", *args], capture_output=True, text=True,
+                            env=env, cwd=cwd, timeout=240)
+    assert result.returncode == 0, f"granflow {' '.join(args)} exited {result.returncode}:\n{result.stderr}"
+    return result
+
+
+def test_installed_example_is_listed_with_its_distribution(installed, tmp_path):
+    site, distribution, env = installed
+    assert (site / "granflow_my_law" / "law.py").is_file()
+    lines = granflow(env, tmp_path, "plugins").stdout.splitlines()
+    assert [line.split() for line in lines if line.split()[:1] == [LAW]] == [[LAW, distribution, LAW_CLASS]]
+    assert distribution == "granflow-my-law"
+
+
+@pytest.mark.parametrize("backend, contacts", [
+    # the default backend compiles the plugin law (numba, where installed), damping calibrated
+    ("auto", [f"contacts.grain_grain={{type: {LAW}, stiffness: 1.47e7, restitution: 0.68, reference_velocity: 0.54}}"]),
+    # every pair type the plugin's, damping given (the reference velocity sets dt: auto)
+    ("numpy", [f"contacts.{pair}={{type: {LAW}, stiffness: 1.47e7, damping: 0.05, reference_velocity: 0.54}}"
+               for pair in ("grain_grain", "grain_wall", "grain_base")]),
+])
+def test_installed_example_runs_the_paper_bed_from_yaml(installed, tmp_path, backend, contacts):
+    import xarray as xr
+
+    _, _, env = installed
+    output = tmp_path / "x.nc"
+    overrides = [arg for override in [*contacts, "run.duration=0.01", "run.settle=0", "output.interval=1e-3",
+                                      f"run.backend={backend}"] for arg in ("--set", override)]
+    result = granflow(env, tmp_path, "run", str(PAPER_CONFIG), "-o", str(output), *overrides)
+    assert "could not be compiled" not in result.stderr, result.stderr
+    ran_on = re.search(r"steps of dt = \S+ s \((\w+)\)", result.stdout).group(1)
+    assert ran_on == ("numpy" if backend == "numpy" or importlib.util.find_spec("numba") is None else "numba")
+    with xr.open_dataset(output) as ds:
+        assert ds.sizes["time"] >= 10 and bool(ds["time"].notnull().all())
+        resolved = yaml.safe_load(ds.attrs["config"])["contacts"]
+    pairs = [override.split("=", 1)[0].split(".")[1] for override in contacts]
+    assert all(resolved[pair]["type"] == LAW for pair in pairs), resolved  # the file records its laws
+
+
+def test_example_conformance_tests_pass(installed, tmp_path):
+    """The guide's ``tests/test_my_law.py``, run by pytest against the installed distribution."""
+    site, _, env = installed
+    tests = site.parent / "granflow-my-law" / "tests"
+    assert any(tests.glob("test_*.py")), "the guide names no test file of the example"
+    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tests)],
+                            capture_output=True, text=True, env=env, cwd=tmp_path, timeout=240)
+    assert result.returncode == 0, result.stdout + result.stderr
