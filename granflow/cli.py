@@ -15,6 +15,8 @@ COMMANDS = {
     "plugins": "list every registered component by kind, with the package it came from",
     "impact": "integrate one binary impact: restitution, contact time, maximum overlap",
     "single-particle": "the single-particle analysis (paper eq. 2-6): sweeps, trajectories, phase maps",
+    "sweep": "run a parameter sweep: one run and netCDF file per point, summary netCDF and CSV",
+    "plot": "draw the figures (flux against frequency, trajectories, contact laws) as PNG",
     "bench": "time the step loop: us per step for the paper's bed and wider beds",
 }
 """Subcommands and their one-line help. Each is a module in granflow.commands with

@@ -161,9 +161,9 @@ def plot_contact_laws(summary, path):
     flux_axis.set(ylabel="mean heat flux q (W m$^{-2}$)", title="heat flux ± standard error")
     profile_axis.set(xlabel="granular temperature T (m$^2$ s$^{-2}$)", ylabel="height above the base (mm)",
                      xscale="log", title="granular temperature profile")
-    type_axis.set(ylabel="fraction of grain-base interactions", ylim=(0, 1.05), title="collision types")
-    for axis in (profile_axis, type_axis):
-        axis.legend(fontsize=8)
+    type_axis.set(ylabel="fraction of grain-base interactions", ylim=(0, 1.2), title="collision types")
+    profile_axis.legend(fontsize=8)
+    type_axis.legend(fontsize=8, loc="upper center", ncol=3)
     for axis in (flux_axis, profile_axis, type_axis):
         axis.grid(alpha=0.3)
     return _save(figure, path)

@@ -11,12 +11,17 @@ A sweep file (YAML, SI units; see ``configs/sheikh2015_sweep.yaml``)::
     fixed: {driver.rms_velocity: 0.54}     # dotted key -> value, for every point
     timing:                                # per-point times from the base period T (s)
       duration: {cycles: 250, minimum: 6.0}   # run.duration = max(cycles T, minimum)
+      measure: {cycles: 250, minimum: 1.0}    # heat_flux min_cycles = max(cycles T, minimum) / T
       settle: {cycles: 20, minimum: 0.5}      # run.settle = max(cycles T, minimum)
       interval: {maximum: 2.0e-3}             # output.interval = T 2^n, the largest <= maximum
 
 A point's overrides apply in this order, a later one winning: ``fixed``, its variant, its
 parameter values, its seed, the timing rules, then the ``extra`` overrides (the CLI's ``--set``).
-``fixed`` and ``timing`` may not set the same key.
+``fixed`` and ``timing`` may not set the same key. ``run.duration`` is the ceiling of a point's
+measurement; the heat_flux diagnostic stops it earlier once its relative standard error is below
+its ``target_stderr``, but not before ``min_cycles`` base periods, which ``measure`` sets (a floor
+in seconds as well as in cycles: at 20 kHz, 250 cycles are only 12.5 ms, too short a sample of the
+bed however steady the flux looks).
 
 The interval rule: the heat flux's standard error comes from block averages of 1, 2, 4, ...
 output intervals (``granflow.diagnostics.blocking``). With interval = T 2^n, from some block
@@ -53,9 +58,11 @@ from granflow.config.loader import apply_override, read_yaml
 from granflow.config.schema import config_from_dict
 from granflow.diagnostics.collision_types import COLLISION_TYPES
 from granflow.errors import ConfigError, InputError
+from granflow.io.layout import config_text
 
 SUMMARY = "summary"
 """Stem of the summary files (``summary.nc``, ``summary.csv``) in the sweep's directory."""
+
 
 @attrs.frozen
 class Column:
@@ -126,6 +133,10 @@ class PeriodTime:
         """max(cycles T, minimum) in s for base period T (s)."""
         return max(self.cycles * period, self.minimum)
 
+    def periods(self, period):
+        """The same time in base periods: max(cycles, minimum / T)."""
+        return max(self.cycles, self.minimum / period)
+
 
 @attrs.frozen
 class IntervalRule:
@@ -148,15 +159,25 @@ class Timing:
     """``timing``: per-point run times from the point's base period (see the module docstring)."""
 
     duration: PeriodTime = _optional_section(PeriodTime, "run.duration (the ceiling of the measurement)")
+    measure: PeriodTime = _optional_section(PeriodTime, "the shortest measurement (heat_flux min_cycles)")
     settle: PeriodTime = _optional_section(PeriodTime, "run.settle")
     interval: IntervalRule = _optional_section(IntervalRule, "output.interval")
 
-    def assignments(self, period):
-        """[(dotted key, value)] for base period ``period`` (s)."""
-        rules = {TIMING_KEYS[name]: getattr(self, name) for name in TIMING_KEYS if getattr(self, name) is not None}
-        if rules and not (math.isfinite(period) and period > 0):
+    def assignments(self, config):
+        """[(dotted key, value)] for the validated run config ``config``."""
+        rules = {key: getattr(self, name) for name, key in TIMING_KEYS.items() if getattr(self, name) is not None}
+        if self.measure is None and not rules:
+            return []
+        period = config.driver.period
+        if not (math.isfinite(period) and period > 0):
             raise ConfigError("timing", f"needs a periodic base driver (the period is {period} s)")
-        return [(key, rule.value(period)) for key, rule in rules.items()]
+        assignments = [(key, rule.value(period)) for key, rule in rules.items()]
+        if self.measure is not None:
+            indices = [i for i, diagnostic in enumerate(config.diagnostics) if diagnostic.name == "heat_flux"]
+            if not indices:
+                raise ConfigError("timing.measure", "needs a heat_flux diagnostic in the run config")
+            assignments += [(f"diagnostics.{i}.min_cycles", self.measure.periods(period)) for i in indices]
+        return assignments
 
 
 def _mapping(value, path):
@@ -281,12 +302,13 @@ def expand(sweep, extra=()):
     points = []
     for index, ((variant, overrides), values, (seed_name, seed)) in enumerate(combinations):
         values = dict(values)
-        parts = [f"point_{index:03d}", variant, *(f"{key}={_format(value)}" for key, value in values.items()), seed_name]
+        parts = [f"point_{index:03d}", variant, *(f"{key}={_format(value)}" for key, value in values.items()),
+                 seed_name]
         point = Point(index, _NAME_UNSAFE.sub("-", "_".join(part for part in parts if part)), variant, values)
         try:
             point.data, point.config = _resolve(sweep, base, [*overrides.items(), *values.items()], seed, extra)
         except InputError as exc:
-            point.error = f"{type(exc).__name__}: {exc}"
+            point.error = _one_line(exc)
         points.append(point)
     return points
 
@@ -300,7 +322,7 @@ def _resolve(sweep, base, assignments, seed, extra):
     for assignment in extra:
         apply_override(data, assignment)
     config = config_from_dict(copy.deepcopy(data))
-    late = sweep.timing.assignments(config.driver.period)
+    late = sweep.timing.assignments(config)
     if seed is not None:
         late.append(("run.seed", seed(config.run.seed)))
     if not late:
@@ -324,11 +346,6 @@ def _format(value):
     if isinstance(value, str):
         return value
     return yaml.safe_dump(value, default_flow_style=True, width=math.inf).strip()
-
-
-def config_text(config):
-    """The resolved config as the YAML text a run file stores in its ``config`` attribute."""
-    return yaml.safe_dump(config.to_dict(), sort_keys=False)
 
 
 def is_finished(path, config):
@@ -397,37 +414,44 @@ def run_sweep(sweep, directory, workers=None, scheduler=None, extra=(), progress
     directory.mkdir(parents=True, exist_ok=True)
     points = expand(sweep, extra)
     errors = {point.index: point.error for point in points if point.error}
-    todo = sorted((p for p in points if p.config is not None and not is_finished(directory / f"{p.name}.nc", p.config)),
-                  key=lambda p: -p.period)
-    reused = sum(1 for p in points if p.config is not None) - len(todo)
-    report(f"{len(points)} points: {len(todo)} to run, {reused} already done, {len(errors)} invalid")
+    valid = [point for point in points if point.config is not None]
+    todo = sorted((p for p in valid if not is_finished(directory / f"{p.name}.nc", p.config)), key=lambda p: -p.period)
+    report(f"{len(points)} points: {len(todo)} to run, {len(valid) - len(todo)} already done, {len(errors)} invalid")
     for point in points:
         if point.error:
             report(f"{point.name}: failed: {point.error}")
     enabled = sys.stderr.isatty() if progress is None else progress
     with tqdm(total=len(todo), unit="point", disable=not enabled) as bar:
-        if todo:
-            with _executor(workers or os.cpu_count() or 1, scheduler) as (submit, completed, slots):
-                futures = {submit(len(todo) - rank, run_point, p.data, str(directory / f"{p.name}.nc")): p
-                           for rank, p in enumerate(todo)}
-                bar.set_postfix(running=min(slots, len(todo)), failed=len(errors))
-                for done, future in enumerate(completed(futures), start=1):
-                    point = futures[future]
-                    try:
-                        error, messages = future.result()
-                    except Exception as exc:  # the worker itself died
-                        error, messages = _one_line(exc), []
-                    if error:
-                        errors[point.index] = error
-                    bar.update()
-                    bar.set_postfix(running=min(slots, len(todo) - done), failed=len(errors))
-                    line = f"failed: {error}" if error else _result_line(read_point(directory / f"{point.name}.nc"))
-                    for text_line in [f"[{done}/{len(todo)}] {point.name}: {line}",
-                                      *(f"  warning: {message}" for message in messages)]:
-                        (bar.write if enabled else report)(text_line)
+        say = bar.write if enabled else report
+        finished = _execute(todo, directory, workers or os.cpu_count() or 1, scheduler)
+        for done, (point, error, messages, running) in enumerate(finished, start=1):
+            if error:
+                errors[point.index] = error
+            bar.update()
+            bar.set_postfix(running=running, failed=len(errors))
+            say(f"[{done}/{len(todo)}] {point.name}: " + (
+                f"failed: {error}" if error else _result_line(read_point(directory / f"{point.name}.nc"))))
+            for message in messages:
+                say(f"  warning: {message}")
     rows = [_row(point, directory, errors.get(point.index)) for point in points]
     write_summary(rows, summary_columns(sweep), directory, _summary_attributes(sweep))
     return rows
+
+
+def _execute(points, directory, workers, scheduler):
+    """Run ``points`` in their order (the first gets the highest dask priority); yields
+    (point, error or None, warning messages, points still running) as each finishes."""
+    if not points:
+        return
+    with _executor(workers, scheduler) as (submit, completed, slots):
+        futures = {submit(len(points) - rank, run_point, point.data, str(directory / f"{point.name}.nc")): point
+                   for rank, point in enumerate(points)}
+        for done, future in enumerate(completed(futures), start=1):
+            try:
+                error, messages = future.result()
+            except Exception as exc:  # the worker itself died
+                error, messages = _one_line(exc), []
+            yield futures[future], error, messages, min(slots, len(points) - done)
 
 
 @contextlib.contextmanager

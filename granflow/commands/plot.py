@@ -13,7 +13,8 @@ def add_arguments(parser):
     trajectories = figures.add_parser("trajectories", help="Fig. 5: grain and base heights over a few base periods")
     trajectories.add_argument("run", metavar="RUN.nc", help="netCDF file of a run (with collision_typing)")
     trajectories.add_argument("--cycles", type=float, default=3.0, help="base periods shown (default: %(default)s)")
-    trajectories.add_argument("--start", type=float, default=None, help="first time shown, s (default: the first frame)")
+    trajectories.add_argument("--start", type=float, default=None,
+                              help="first time shown, s (default: the first frame)")
     laws = figures.add_parser("contact-laws", help="flux, granular temperature and collision types per variant")
     laws.add_argument("summary", metavar="SUMMARY.nc", help="summary.nc of a sweep with variants")
     for sub in (flux, trajectories, laws):

@@ -16,7 +16,8 @@ def add_arguments(parser):
                         "(e.g. tcp://127.0.0.1:8786; DIR must be shared with its workers)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a run-config value for every point, after the sweep's own (repeatable)")
-    parser.add_argument("--progress", action="store_true", default=None, help="show a progress bar (default: on a terminal)")
+    parser.add_argument("--progress", action="store_true", default=None,
+                        help="show a progress bar (default: on a terminal)")
 
 
 def main(args):
@@ -39,6 +40,8 @@ def main(args):
 
 def format_table(rows):
     """The headline columns of the summary rows as an aligned text table."""
+    from granflow.diagnostics.collision_types import COLLISION_TYPES
+
     header = ("point", "f (Hz)", "a (m)", "Gamma", "q (W m-2)", "± se", "coll.", "I", "II", "ext II", "T (s)", "status")
     lines = []
     for row in rows:
@@ -46,7 +49,7 @@ def format_table(rows):
         lines.append((row["name"], f"{get('frequency', math.nan):.5g}", f"{get('base_amplitude', math.nan):.3g}",
                       f"{get('base_peak_acceleration', math.nan):.3g}", f"{get('mean_heat_flux', math.nan):.4g}",
                       f"{get('mean_heat_flux_stderr', math.nan):.2g}", f"{get('grain_base_collisions', math.nan):.0f}",
-                      *(f"{get(f'fraction_type_{kind}', math.nan):.3f}" for kind in ("I", "II", "extended_II")),
+                      *(f"{get(f'fraction_type_{kind}', math.nan):.3f}" for kind in COLLISION_TYPES),
                       f"{get('measurement_time', math.nan):.3g}", row["status"]))
     widths = [max(len(cells[k]) for cells in [header, *lines]) for k in range(len(header))]
     return "\n".join("  ".join(cell.rjust(width) if k else cell.ljust(width) for k, (cell, width)

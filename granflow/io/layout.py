@@ -19,9 +19,14 @@ def output_layout(simulation):
             "Conventions": "CF-1.8",
             "source": f"granflow {__version__}",
             "granflow_version": __version__,
-            "config": yaml.safe_dump(config.to_dict(), sort_keys=False),
+            "config": config_text(config),
             "time_step": simulation.dt,
             "backend": simulation.backend,
             **calibrated,
         },
     }
+
+
+def config_text(config):
+    """The resolved config as the YAML text a run file stores in its ``config`` attribute."""
+    return yaml.safe_dump(config.to_dict(), sort_keys=False)
