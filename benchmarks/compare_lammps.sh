@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Whole-process wall time of a 2-second (simulated) run of the 100 Hz, 40-grain bed: granflow
+# against LAMMPS (benchmarks/lammps), same dt (4.22e-7 s), sparse output, one core each.
+# usage: benchmarks/compare_lammps.sh [path/to/lmp]   (LAMMPS: python -m venv /tmp/lmpenv &&
+#        /tmp/lmpenv/bin/pip install 'lammps[mpi]'); REPS=3 repetitions, the median is shown.
+set -euo pipefail
+LMP=${1:-/tmp/lmpenv/bin/lmp}
+REPS=${REPS:-3}
+here=$(cd "$(dirname "$0")" && pwd)
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+seconds() { local t0 t1; t0=$(date +%s.%N); "$@" >/dev/null 2>&1; t1=$(date +%s.%N); awk -v a="$t0" -v b="$t1" 'BEGIN {print b-a}'; }
+
+granflow run "$here/../configs/sheikh2015.yaml" -o "$tmp/warm.nc" --set run.duration=0.001 --set run.settle=0 \
+  --set run.dt=4.22e-7 --set 'diagnostics=[]' >/dev/null  # compile (or load) the kernel once, untimed
+g=(); l=()
+for ((i = 1; i <= REPS; i++)); do
+  g+=("$(seconds granflow run "$here/../configs/sheikh2015.yaml" -o "$tmp/g.nc" --set run.duration=2 \
+        --set run.settle=0 --set run.dt=4.22e-7 --set 'diagnostics=[]' --set output.interval=0.1)")
+  l+=("$(cd "$here/lammps" && seconds "$LMP" -in bed.in -log none -screen none -var N 40 -var R 0.009 \
+        -var warm 0 -var steps 4739337 -var thermo 500000)")
+done
+gm=$(printf '%s\n' "${g[@]}" | median); lm=$(printf '%s\n' "${l[@]}" | median)
+printf 'granflow %.2f s   LAMMPS %.2f s   LAMMPS/granflow %.2f\n' "$gm" "$lm" "$(awk -v a="$lm" -v b="$gm" 'BEGIN {print a/b}')"
