@@ -11,6 +11,8 @@ import numpy as np
 
 from granflow.geometry import NeighbourList
 
+_XYZ = np.arange(3)
+
 
 @attrs.frozen
 class PairLaw:
@@ -98,9 +100,11 @@ class ContactForces:
         normal = d / dist[:, None]
         rate = -np.einsum("ij,ij->i", v[i] - v[j], normal)
         magnitude, dissipation = self.grain_grain.force(overlap, rate)
-        pair_force = magnitude[:, None] * normal
-        for k in range(3):  # bincount sums in index order: deterministic, unlike np.add.at threads
-            force[:, k] += np.bincount(i, pair_force[:, k], len(x)) - np.bincount(j, pair_force[:, k], len(x))
+        pair_force = (magnitude[:, None] * normal).ravel()
+        size = 3 * len(x)  # bincount sums each grain's components in pair order (as the compiled kernel)
+        plus = np.bincount((3 * i[:, None] + _XYZ).ravel(), pair_force, size)
+        minus = np.bincount((3 * j[:, None] + _XYZ).ravel(), pair_force, size)
+        force += (plus - minus).reshape(-1, 3)
         self._account(dissipation, self.grain_grain.energy(overlap), overlap / np.minimum(self.radius[i], self.radius[j]),
                       lambda k: f"grains {i[k]} and {j[k]}")
 
