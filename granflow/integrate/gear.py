@@ -12,6 +12,11 @@ CORRECTOR_COEFFICIENTS = {
 }
 """Gear's corrector sets: 5 values for position-only forces, 6 for velocity-dependent forces."""
 
+FLUSH_BELOW = 1e-300
+"""Scaled derivatives smaller than this are set to zero after each step. In free flight the
+higher derivatives decay geometrically towards zero; without the flush they become subnormal
+floats, which cost the processor some 30 times more per operation."""
+
 
 @attrs.define
 class Gear(Integrator):
@@ -23,6 +28,7 @@ class Gear(Integrator):
         a      = acceleration(r_pred[0], r_pred[1]/dt, t + dt)
         Δ      = dt²/2 a − r_pred[2]
         r      = r_pred + α Δ          # α: Gear's corrector coefficients
+        r[|r| < FLUSH_BELOW] = 0       # keep decaying derivatives out of subnormal floats
 
     ``values: 6`` (the default) is the set for velocity-dependent forces, as damped contacts
     need; ``values: 5`` is the set for position-only forces. The derivatives above the
@@ -53,6 +59,7 @@ class Gear(Integrator):
         delta = 0.5 * dt * dt * a - r[2]
         for k, alpha in enumerate(CORRECTOR_COEFFICIENTS[self.values]):
             r[k] += alpha * delta
+        r[np.abs(r) < FLUSH_BELOW] = 0.0
         x[...] = r[0]
         v[...] = r[1] / dt
         return a

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from granflow.integrate.gear import CORRECTOR_COEFFICIENTS, Gear
+from granflow.integrate.gear import CORRECTOR_COEFFICIENTS, FLUSH_BELOW, Gear
 from granflow.integrate.verlet import VelocityVerlet
 
 CHUNK_STEPS = 1 << 16
@@ -155,8 +155,8 @@ class NumbaStepper:
         values = integrator.values
         pascal = np.array([[comb(m, j) for j in range(values)] for m in range(values)], dtype=float)
         alpha = np.array(CORRECTOR_COEFFICIENTS[values])
-        return self.kernels.run_gear(chunk, s.dt, times, z_b, u_b, integrator._r, alpha, pascal, st.position,
-                                     st.velocity, *common)
+        return self.kernels.run_gear(chunk, s.dt, times, z_b, u_b, integrator._r, alpha, pascal, FLUSH_BELOW,
+                                     st.position, st.velocity, *common)
 
     def checkpoint(self):
         """The pair list, counters and the last force evaluation's results, for checkpoints."""

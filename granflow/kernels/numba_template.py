@@ -278,11 +278,12 @@ def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, inverse_mass, gravit
 
 
 @njit(cache=True, error_model="numpy")
-def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, x, v, radius, inverse_mass, gravity, cell_radius,
-             side_wall, base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, bound, sums, out,
-             log):
+def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, flush_below, x, v, radius, inverse_mass, gravity,
+             cell_radius, side_wall, base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, bound,
+             sums, out, log):
     """Advance ``steps`` Gear predictor–corrector steps on the scaled derivatives ``r``
-    (values, N, 3) (see ``granflow.integrate.gear``); otherwise as ``run_verlet``."""
+    (values, N, 3) (see ``granflow.integrate.gear``; ``flush_below`` its FLUSH_BELOW); otherwise as
+    ``run_verlet``."""
     values, n = r.shape[0], r.shape[1]
     a = np.empty((n, 3))
     velocity = np.empty((n, 3))
@@ -310,6 +311,8 @@ def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, x, v, radius, inverse
                 delta = 0.5 * dt * dt * a[i, k] - r[2, i, k]
                 for m in range(values):
                     r[m, i, k] += alpha[m] * delta
+                    if abs(r[m, i, k]) < flush_below:  # as granflow.integrate.gear.FLUSH_BELOW
+                        r[m, i, k] = 0.0
         for i in range(n):
             for k in range(3):
                 x[i, k] = r[0, i, k]
