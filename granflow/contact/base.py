@@ -35,11 +35,6 @@ def hertz_contact_time(stiffness, effective_mass, velocity):
     return HERTZ_TIME_FACTOR * (effective_mass**2 / (stiffness**2 * velocity)) ** 0.2
 
 
-def hertz_max_overlap(stiffness, effective_mass, velocity):
-    """Elastic Hertz maximum overlap in m: δ_max = (5 m v² / (4 K))^{2/5}."""
-    return (5.0 * effective_mass * velocity**2 / (4.0 * stiffness)) ** 0.4
-
-
 class ContactLaw:
     """Base class of normal-force laws (see the module docstring for the contract)."""
 
