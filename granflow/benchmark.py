@@ -26,11 +26,11 @@ def step_cost(simulation, steps, repeats, started=False):
     is started first unless ``started``)."""
     s = simulation
     if not started:
-        s.integrator.start(s.state.position, s.state.velocity, 0.0, s.dt, s.forces)
+        s.start_integrator()
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
-        s._advance(steps)
+        s.advance(steps)
         times.append((time.perf_counter() - start) / steps)
     return statistics.median(times)
 
@@ -42,7 +42,7 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
     for grains in sizes:
         simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}"])
         settle = step_cost(simulation, 20, 1)
-        simulation._advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))
+        simulation.advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))
         probe = step_cost(simulation, 20, 1)
         steps = max(10, int(budget / repeats / probe))
         cost = step_cost(simulation, steps, repeats, started=True)

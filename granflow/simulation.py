@@ -51,8 +51,8 @@ class Simulation:
     """A run of one config. Build it, optionally adjust ``state`` (positions and velocities),
     then call ``run()``.
 
-    The run loop, per time step (``NumpyStepper.advance``; the compiled ``NumbaStepper`` fuses the
-    same steps, in the same order, into one kernel call per chunk of steps)::
+    The run loop, per time step (``advance`` → ``NumpyStepper.advance``; the compiled
+    ``NumbaStepper`` fuses the same steps, in the same order, into one kernel call per chunk of steps)::
 
         integrator.step(x, v, t, dt, forces)      # forces(x, v, t): neighbour list (rebuilt when a
                                                   #   grain moved > skin/2), grain–grain, side-wall and
@@ -140,11 +140,11 @@ class Simulation:
         bar.update(self.step_count)
         try:
             if not resume:
-                self.integrator.start(self.state.position, self.state.velocity, 0.0, self.dt, self.forces)
+                self.start_integrator()
                 self.registry.call("granflow_run_start", simulation=self)
             while self.step_count < plan.settle_steps:
                 steps = min(plan.settle_steps - self.step_count, plan.checkpoint_steps)
-                self._advance(steps)
+                self.advance(steps)
                 bar.update(steps)
                 self._checkpoint_if_due(path, writer, plan)
             if self.intervals_done is None:
@@ -221,14 +221,21 @@ class Simulation:
 
     def _measure_interval(self, steps):
         start, work, dissipated = self.step_count * self.dt, self.base_work, self.dissipated
-        self._advance(steps)
+        self.advance(steps)
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
         return IntervalRecord(start, self.step_count * self.dt, self.base_work - work,
                               self.dissipated - dissipated, sum(self.energies()), steps, self.base_log.drain(),
                               self.state)
 
-    def _advance(self, steps):
+    def start_integrator(self):
+        """Evaluate the forces once at the current state and prepare the integrator (what
+        ``run`` does first; call it before ``advance`` when stepping by hand)."""
+        self.integrator.start(self.state.position, self.state.velocity, self.step_count * self.dt, self.dt,
+                              self.forces)
+
+    def advance(self, steps):
+        """Advance the state ``steps`` time steps with the run's backend (no output written)."""
         self.stepper.advance(steps)
 
     def fail_overlap(self, ratio, where):

@@ -36,8 +36,8 @@ def bed_on_the_base(load_paper, backend, law, integrator):
 
 def advance(simulation, steps):
     s = simulation
-    s.integrator.start(s.state.position, s.state.velocity, 0.0, s.dt, s.forces)
-    s._advance(steps)
+    s.start_integrator()
+    s.advance(steps)
     return s
 
 
