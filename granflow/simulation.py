@@ -47,9 +47,26 @@ class IntervalRecord:
     state: object
 
 
+@attrs.frozen
+class Replica:
+    """Replica ``index`` of a run: its grains are ``grains`` (a slice of the state) and its
+    initial bed is the one a single run with seed ``seed`` inserts."""
+
+    index: int
+    seed: int
+    grains: slice
+
+
 class Simulation:
     """A run of one config. Build it, optionally adjust ``state`` (positions and velocities),
     then call ``run()``.
+
+    With ``run.replicas: R`` the state holds R independent beds (replica r inserted with seed
+    ``run.seed + r``) under the same base motion: grains meet only grains of their own replica,
+    the accumulators (``base_work``, ``dissipated``, energies) have one entry per replica, each
+    replica has its own diagnostics, and the summaries are combined over the replicas with
+    their spread (``granflow.diagnostics.replicas``). Each replica evolves exactly as the
+    single run with its seed.
 
     The run loop, per time step (``advance`` → ``NumpyStepper.advance``; the compiled
     ``NumbaStepper`` fuses the same steps, in the same order, into one kernel call per chunk of steps)::
@@ -82,31 +99,39 @@ class Simulation:
         self.dt = resolve_time_step(config)
         self.driver = config.driver
         self.integrator = attrs.evolve(config.integrator)
-        self.diagnostics = [attrs.evolve(d) for d in config.diagnostics]
-        self.rng = np.random.default_rng(config.run.seed)
-        grains = config.grains
-        radius = np.full(grains.count, grains.radius)
-        position = insert_grains(grains.count, grains.radius, config.cell.radius, self.driver.stroke,
-                                 grains.packing, self.rng)
-        velocity = self.rng.normal(scale=grains.initial_speed / math.sqrt(3.0), size=(grains.count, 3))
-        self.state = ParticleState(position, velocity, radius, np.full(grains.count, grains.mass))
+        grains, self.replicas = config.grains, config.run.replicas
+        self.replica_list = [Replica(r, config.run.seed + r, slice(r * grains.count, (r + 1) * grains.count))
+                             for r in range(self.replicas)]
+        self.diagnostics = [[attrs.evolve(d) for d in config.diagnostics] for _ in self.replica_list]
+        self.replica_of = np.repeat(np.arange(self.replicas), grains.count)
+        beds = [self._insert(replica.seed) for replica in self.replica_list]
+        total = grains.count * self.replicas
+        self.state = ParticleState(np.concatenate([x for x, _ in beds]), np.concatenate([v for _, v in beds]),
+                                   np.full(total, grains.radius), np.full(total, grains.mass))
         self.forces = ContactForces(
             radius=self.state.radius, mass=self.state.mass,
             grain_grain=PairLaw.of(config.contacts["grain_grain"].law),
             grain_wall=PairLaw.of(config.contacts["grain_wall"].law),
             grain_base=PairLaw.of(config.contacts["grain_base"].law),
             driver=self.driver, cell_radius=config.cell.radius, side_wall=config.cell.side_wall,
-            base=config.cell.base, gravity=config.run.gravity,
-            neighbours=NeighbourList(2.0 * grains.radius, config.run.skin * grains.radius))
+            base=config.cell.base, gravity=config.run.gravity, replica_of=self.replica_of, replicas=self.replicas,
+            neighbours=NeighbourList(2.0 * grains.radius, config.run.skin * grains.radius, group_size=grains.count))
         self.step_count = 0
         self.checkpoint_step = 0
         self.intervals_done = None  # None while settling, then output intervals measured
         self.measure_start = 0.0
         self.energy_start = None
-        self.base_work = 0.0
-        self.dissipated = 0.0
-        self.base_log = BaseContactLog(grains.count, self.dt)
+        self.base_work = np.zeros(self.replicas)
+        self.dissipated = np.zeros(self.replicas)
+        self.base_log = BaseContactLog(total, self.dt)
         self.backend, self.stepper = make_stepper(self)
+
+    def _insert(self, seed):
+        """Positions and velocities (m, m/s; (N, 3) each) of the bed a run with ``seed`` starts from."""
+        grains, rng = self.config.grains, np.random.default_rng(seed)
+        position = insert_grains(grains.count, grains.radius, self.config.cell.radius, self.driver.stroke,
+                                 grains.packing, rng)
+        return position, rng.normal(scale=grains.initial_speed / math.sqrt(3.0), size=(grains.count, 3))
 
     @property
     def base_area(self):
@@ -114,9 +139,12 @@ class Simulation:
         return math.pi * self.config.cell.radius**2
 
     def energies(self):
-        """(kinetic, gravitational potential, elastic) energy in J at the current state."""
-        s = self.state
-        return s.kinetic_energy(), s.potential_energy(self.config.run.gravity), self.stepper.elastic_energy
+        """(kinetic, gravitational potential, elastic) energy in J per replica (each shape (R,))
+        at the current state."""
+        s, r = self.state, self.replica_of
+        kinetic = 0.5 * np.bincount(r, s.mass * np.einsum("ij,ij->i", s.velocity, s.velocity), self.replicas)
+        potential = self.config.run.gravity * np.bincount(r, s.mass * s.position[:, 2], self.replicas)
+        return kinetic, potential, self.stepper.elastic_energy
 
     def run(self, output=None, progress=None, resume=False):
         """Settle, measure, write ``output`` (default ``output.path``); returns the summary dict.
@@ -150,11 +178,12 @@ class Simulation:
             if self.intervals_done is None:
                 self._begin_measurement(writer)
             while self.intervals_done < plan.intervals and not self._stop_requested():
-                record = self._measure_interval(plan.interval_steps)
+                records = self._measure_interval(plan.interval_steps)
                 self.intervals_done += 1
                 writer.write_frame(self._frame())
-                for diagnostic in self.diagnostics:
-                    diagnostic.record(record)
+                for diagnostics, record in zip(self.diagnostics, records):
+                    for diagnostic in diagnostics:
+                        diagnostic.record(record)
                 bar.update(plan.interval_steps)
                 self._checkpoint_if_due(path, writer, plan)
             summary = self._summary(self.measure_start, self.energy_start)
@@ -176,15 +205,20 @@ class Simulation:
     def _begin_measurement(self, writer):
         self.measure_start = self.step_count * self.dt
         self.energy_start = self.energies()
-        self.base_work = self.dissipated = 0.0
+        self.base_work, self.dissipated = np.zeros(self.replicas), np.zeros(self.replicas)
         self.base_log.drain()  # episodes that ended while settling are not measured
-        for diagnostic in self.diagnostics:
+        for diagnostic in self._all_diagnostics():
             diagnostic.begin(self)
         writer.write_frame(self._frame())
         self.intervals_done = 0
 
+    def _all_diagnostics(self):
+        return [diagnostic for diagnostics in self.diagnostics for diagnostic in diagnostics]
+
     def _stop_requested(self):
-        return self.intervals_done > 0 and any(diagnostic.should_stop() for diagnostic in self.diagnostics)
+        """Whether every replica has a diagnostic that has what it needs."""
+        return self.intervals_done > 0 and all(any(diagnostic.should_stop() for diagnostic in diagnostics)
+                                               for diagnostics in self.diagnostics)
 
     def _checkpoint_if_due(self, path, writer, plan):
         if self.step_count - self.checkpoint_step >= plan.checkpoint_steps:
@@ -194,11 +228,11 @@ class Simulation:
     def _checkpoint_state(self, frames):
         return {"config": self.config.to_dict(), "frames": frames, "step_count": self.step_count,
                 "position": self.state.position.copy(), "velocity": self.state.velocity.copy(),
-                "integrator": self.integrator.history(), "rng": self.rng.bit_generator.state,
+                "integrator": self.integrator.history(),
                 "stepper": self.stepper.checkpoint(), "base_log": self.base_log.checkpoint(),
-                "accumulators": (self.base_work, self.dissipated, self.measure_start, self.energy_start,
+                "accumulators": (self.base_work.copy(), self.dissipated.copy(), self.measure_start, self.energy_start,
                                  self.intervals_done),
-                "diagnostics": [diagnostic.checkpoint() for diagnostic in self.diagnostics]}
+                "diagnostics": [diagnostic.checkpoint() for diagnostic in self._all_diagnostics()]}
 
     def _restore(self, saved):
         difference = first_difference(_without_output_path(saved["config"]), _without_output_path(self.config.to_dict()))
@@ -209,24 +243,35 @@ class Simulation:
         self.state.velocity[:] = saved["velocity"]
         self.state.t = self.step_count * self.dt
         self.integrator.restore(saved["integrator"])
-        self.rng.bit_generator.state = saved["rng"]
         self.stepper.restore(saved["stepper"])
         self.base_log.restore(saved["base_log"])
         self.base_work, self.dissipated, self.measure_start, self.energy_start, self.intervals_done = \
             saved["accumulators"]
         if self.intervals_done is not None:
-            for diagnostic, state in zip(self.diagnostics, saved["diagnostics"]):
+            for diagnostic, state in zip(self._all_diagnostics(), saved["diagnostics"]):
                 diagnostic.begin(self)
                 diagnostic.restore(state)
 
     def _measure_interval(self, steps):
-        start, work, dissipated = self.step_count * self.dt, self.base_work, self.dissipated
+        """Advance one output interval; one IntervalRecord per replica (its grains numbered 0..N−1)."""
+        start, work, dissipated = self.step_count * self.dt, self.base_work.copy(), self.dissipated.copy()
         self.advance(steps)
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
-        return IntervalRecord(start, self.step_count * self.dt, self.base_work - work,
-                              self.dissipated - dissipated, sum(self.energies()), steps, self.base_log.drain(),
-                              self.state)
+        energy, episodes, s = sum(self.energies()), self.base_log.drain(), self.state
+        replica_of_episode = self.replica_of[episodes["grain"]]
+        records = []
+        for replica in self.replica_list:
+            chosen = replica_of_episode == replica.index
+            own = {name: values[chosen] for name, values in episodes.items()}
+            own["grain"] = own["grain"] - replica.grains.start
+            g = replica.grains
+            state = ParticleState(s.position[g], s.velocity[g], s.radius[g], s.mass[g], self.step_count * self.dt)
+            records.append(IntervalRecord(start, self.step_count * self.dt, float(self.base_work[replica.index]
+                                          - work[replica.index]), float(self.dissipated[replica.index]
+                                          - dissipated[replica.index]), float(energy[replica.index]), steps, own,
+                                          state))
+        return records
 
     def start_integrator(self):
         """Evaluate the forces once at the current state and prepare the integrator (what
@@ -256,30 +301,50 @@ class Simulation:
                 "base_work": self.base_work, "dissipated_energy": self.dissipated}
 
     def _summary(self, measure_start, energy_start):
+        """The summary variables: the run's shared figures, then each replica's energy balance
+        and diagnostics' results; with several replicas, combined over them with their spread."""
         from granflow.diagnostics import Variable
+        from granflow.diagnostics.replicas import combine_replicas
 
         duration = self.step_count * self.dt - measure_start
-        change = sum(self.energies()) - sum(energy_start)
-        imbalance = self.base_work - self.dissipated - change
         summary = {
             "measurement_time": Variable(duration, "s", "length of the measurement window"),
             "time_step": Variable(self.dt, "s", "time step"),
-            "total_base_work": Variable(self.base_work, "J", "work done by the base on the grains"),
-            "total_dissipated_energy": Variable(self.dissipated, "J", "energy dissipated in all contacts"),
-            "energy_change": Variable(change, "J", "change of kinetic, potential and elastic energy"),
-            "energy_balance_residual": Variable(
-                imbalance / self.base_work if self.base_work else float("nan"), "1",
-                "(base work - dissipation - energy change) / base work"),
-            "mean_base_power_per_area": Variable(
-                self.base_work / duration / self.base_area, "W m-2",
-                "mean power injected by the base per unit base area (exact work / time / area)"),
             "neighbour_list_builds": Variable(self.stepper.neighbour_builds, "1", "neighbour-list rebuilds"),
+            "replicas": Variable(self.replicas, "1", "independent replicas of the bed in the run"),
         }
         for name, (value, units, long_name) in self.driver.summary().items():
             summary[name] = Variable(value, units, long_name)
-        for diagnostic in self.diagnostics:
-            summary.update(diagnostic.results())
+        change = sum(self.energies()) - sum(energy_start)
+        balances = [self._energy_balance(r, duration, change[r]) for r in range(self.replicas)]
+        results = [[diagnostic.results() for diagnostic in diagnostics] for diagnostics in self.diagnostics]
+        if self.replicas == 1:
+            summary.update(balances[0])
+            for result in results[0]:
+                summary.update(result)
+            return summary
+        summary.update(combine_replicas(balances))
+        for k, diagnostic in enumerate(self.diagnostics[0]):
+            summary.update(type(diagnostic).combine([replica[k] for replica in results]))
         return summary
+
+    def _energy_balance(self, r, duration, change):
+        """Replica r's base work, dissipation, energy change (``change``, J) and their balance."""
+        from granflow.diagnostics import Variable
+
+        work, dissipated = float(self.base_work[r]), float(self.dissipated[r])
+        imbalance = work - dissipated - change
+        return {
+            "total_base_work": Variable(work, "J", "work done by the base on the grains"),
+            "total_dissipated_energy": Variable(dissipated, "J", "energy dissipated in all contacts"),
+            "energy_change": Variable(float(change), "J", "change of kinetic, potential and elastic energy"),
+            "energy_balance_residual": Variable(
+                imbalance / work if work else float("nan"), "1",
+                "(base work - dissipation - energy change) / base work"),
+            "mean_base_power_per_area": Variable(
+                work / duration / self.base_area, "W m-2",
+                "mean power injected by the base per unit base area (exact work / time / area)"),
+        }
 
 
 def _without_output_path(config_dict):

@@ -22,6 +22,9 @@ class Variable:
     long_name: str
     dims: tuple = ()
     attributes: dict = attrs.field(factory=dict)
+    events: bool = False
+    """Whether the entries along the first dimension are events (one per interaction, say),
+    which replicas concatenate, rather than fixed bins, which replicas average."""
 
 
 class Diagnostic:
@@ -42,6 +45,14 @@ class Diagnostic:
     def results(self):
         """A dict of name -> Variable, written as summary variables at the end of the run."""
         return {}
+
+    @classmethod
+    def combine(cls, results):
+        """One summary from the ``results()`` of this diagnostic in each replica (a list of
+        dicts); by default ``granflow.diagnostics.replicas.combine_replicas``."""
+        from granflow.diagnostics.replicas import combine_replicas
+
+        return combine_replicas(results)
 
     def checkpoint(self):
         """The diagnostic's accumulated state (its non-parameter attrs fields; for checkpoints)."""

@@ -105,10 +105,10 @@ class CollisionTyping(Diagnostic):
         codes = table["interaction_type"]
         energy = table["interaction_energy_gained"]
         total_energy = energy.sum()
-        variables = {name: Variable(table[name], units, long_name, ("interaction",))
+        variables = {name: Variable(table[name], units, long_name, ("interaction",), events=True)
                      for name, (units, long_name) in INTERACTION_FIELDS.items()}
         variables["interaction_type"] = Variable(codes.astype(np.int32), "1", "grain-base collision type",
-                                                 ("interaction",), FLAG_ATTRIBUTES)
+                                                 ("interaction",), FLAG_ATTRIBUTES, events=True)
         for code, kind in enumerate(COLLISION_TYPES, start=1):
             chosen = codes == code
             variables[f"collisions_type_{kind}"] = Variable(int(chosen.sum()), "1", f"type {kind} interactions")

@@ -81,3 +81,18 @@ class HeatFlux(Diagnostic):
                                               "grain-base contact episodes in the measurement"),
             "heat_flux": Variable(np.array(self._flux), "W m-2", "heat flux per output interval", ("interval",)),
         }
+
+    @classmethod
+    def combine(cls, results):
+        """As ``Diagnostic.combine``, with the error of the replica mean: ``mean_heat_flux_stderr``
+        = √(Σ se_r²)/R from each replica's own error, and ``mean_heat_flux_replica_stderr`` =
+        spread/√R from the scatter between replicas (an estimate independent of block averaging)."""
+        combined = super().combine(results)
+        errors = np.array([result["mean_heat_flux_stderr"].value for result in results])
+        combined["mean_heat_flux_stderr"] = attrs.evolve(
+            combined["mean_heat_flux_stderr"], value=float(np.sqrt(np.sum(errors**2)) / len(errors)),
+            long_name="standard error of mean_heat_flux (the replicas' errors combined)")
+        combined["mean_heat_flux_replica_stderr"] = Variable(
+            float(combined["mean_heat_flux_spread"].value / np.sqrt(len(errors))), "W m-2",
+            "standard error of mean_heat_flux from the scatter between replicas (spread / sqrt(R))")
+        return combined

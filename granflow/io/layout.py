@@ -5,7 +5,8 @@ from granflow._version import __version__
 
 
 def output_layout(simulation):
-    """A dict: ``grains`` (count), ``radius``/``mass`` arrays, ``attributes`` (global, text)."""
+    """A dict: ``grains`` (count), ``radius``/``mass`` arrays, ``replicas`` (count) and
+    ``grain_replica`` (each grain's replica), ``attributes`` (global, text)."""
     config = simulation.config
     calibrated = {f"calibrated_damping_{pair}": contact.law.parameters()[contact.law.parameter_names().index(
                   contact.law.damping_parameter)]
@@ -14,6 +15,8 @@ def output_layout(simulation):
         "grains": simulation.state.count,
         "radius": simulation.state.radius,
         "mass": simulation.state.mass,
+        "replicas": simulation.replicas,
+        "grain_replica": simulation.replica_of,
         "attributes": {
             "title": "granflow DEM run of a vibrated granular bed",
             "Conventions": "CF-1.8",

@@ -10,17 +10,17 @@ import numpy as np
 from granflow.io.base import Writer
 
 FRAME_VARIABLES = {
-    # name: (dimensions, units, long_name)
+    # name: (dimensions, units, long_name); "replica" is dropped from runs of one replica
     "time": (("time",), "s", "simulation time"),
     "position": (("time", "grain", "xyz"), "m", "grain centre position"),
     "velocity": (("time", "grain", "xyz"), "m s-1", "grain velocity"),
     "base_position": (("time",), "m", "base height z_b"),
     "base_velocity": (("time",), "m s-1", "base velocity u_b"),
-    "kinetic_energy": (("time",), "J", "total kinetic energy of the grains"),
-    "potential_energy": (("time",), "J", "total gravitational potential energy of the grains"),
-    "elastic_energy": (("time",), "J", "elastic energy stored in the contacts"),
-    "base_work": (("time",), "J", "work done by the base since the measurement started"),
-    "dissipated_energy": (("time",), "J", "energy dissipated in contacts since the measurement started"),
+    "kinetic_energy": (("time", "replica"), "J", "total kinetic energy of the grains"),
+    "potential_energy": (("time", "replica"), "J", "total gravitational potential energy of the grains"),
+    "elastic_energy": (("time", "replica"), "J", "elastic energy stored in the contacts"),
+    "base_work": (("time", "replica"), "J", "work done by the base since the measurement started"),
+    "dissipated_energy": (("time", "replica"), "J", "energy dissipated in contacts since the measurement started"),
 }
 
 
@@ -39,8 +39,12 @@ class NetcdfWriter(Writer):
         ds.createDimension("time", None)
         ds.createDimension("grain", layout["grains"])
         ds.createDimension("xyz", 3)
+        replicas = layout["replicas"]
+        if replicas > 1:
+            ds.createDimension("replica", replicas)
+            _define(ds, "grain_replica", ("grain",), "1", "replica of each grain", "i4")[:] = layout["grain_replica"]
         for name, (dims, units, long_name) in FRAME_VARIABLES.items():
-            _define(ds, name, dims, units, long_name)
+            _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name)
         _define(ds, "xyz", ("xyz",), "1", "Cartesian component (0: x, 1: y, 2: z up)", "i4")[:] = [0, 1, 2]
         _define(ds, "grain_radius", ("grain",), "m", "grain radius")[:] = layout["radius"]
         _define(ds, "grain_mass", ("grain",), "kg", "grain mass")[:] = layout["mass"]
@@ -60,7 +64,8 @@ class NetcdfWriter(Writer):
     def write_frame(self, frame):
         ds, k = self.dataset, self.frames
         for name in FRAME_VARIABLES:
-            ds[name][k] = frame[name]
+            target = ds[name]
+            target[k] = np.reshape(frame[name], target.shape[1:])  # one replica: (1,) -> scalar
         self.frames += 1
         ds.sync()
 

@@ -89,29 +89,46 @@ def load_kernels(law_classes):
 
 
 class NumbaStepper:
-    """Advances a Simulation with the compiled kernel; the same contract as ``NumpyStepper``."""
+    """Advances a Simulation with the compiled kernel; the same contract as ``NumpyStepper``.
+
+    It owns every buffer the kernel uses (the kernel allocates nothing) and hands the kernel
+    flat (3N) views of the state's (N, 3) arrays."""
 
     def __init__(self, simulation, kernels):
         s = simulation
         self.simulation = s
         self.kernels = kernels
-        config = s.config
+        config, n, replicas = s.config, s.state.count, s.replicas
         self.laws = [np.array(config.contacts[pair].law.parameters()) for _, pair in PAIR_TYPES]
         self.cutoff = 2.0 * config.grains.radius + config.run.skin * config.grains.radius
         self.half_skin2 = (0.5 * config.run.skin * config.grains.radius) ** 2
-        capacity = pair_capacity(s.state.count, config.grains.radius, self.cutoff, config.run.max_overlap)
+        capacity = pair_capacity(n, config.grains.radius, self.cutoff, config.run.max_overlap)
         self.first = np.empty(capacity, dtype=np.int64)
         self.second = np.empty(capacity, dtype=np.int64)
-        self.reference = np.zeros_like(s.state.position)
+        self.reference = np.zeros(3 * n)
         self.counts = np.array([-1, 0], dtype=np.int64)  # [pairs (−1: build needed), builds]
-        self.sums = np.zeros(2)
-        self.out = np.zeros(7)
+        self.cells = (np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(n, dtype=np.int64),
+                      np.empty(3 * n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(6),
+                      np.empty(3, dtype=np.int64))
+        self.sums = np.zeros((replicas, 2))
+        self.out = np.zeros(4)
+        self.per_replica = np.zeros((replicas, 3))
+        self.replica = s.replica_of.astype(np.int64)
+        self.inverse_mass3 = np.repeat(s.forces.inverse_mass, 3)
+        self.gravity3 = np.tile([0.0, 0.0, config.run.gravity], n)
+        reach = config.cell.radius - s.state.radius
+        self.wall_reach2 = (np.where(reach > 0.0, reach * reach, -1.0) if config.cell.side_wall
+                            else np.full(n, np.inf))
+        plus_minus = (np.empty(3 * n), np.empty(3 * n), np.empty(n, dtype=np.bool_), np.empty(3 * n))
+        self.verlet_scratch = (np.empty(3 * n), *plus_minus)
+        self.gear_scratch = (np.empty(3 * n), np.empty(3 * n), *plus_minus)
         z_b, u_b, _ = s.driver.motion(0.0)
         self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step
 
     @property
     def elastic_energy(self):
-        return float(self.out[1])
+        """Elastic energy (J) per replica at the last force evaluation, shape (R,)."""
+        return self.per_replica[:, 1].copy()
 
     @property
     def neighbour_builds(self):
@@ -127,8 +144,8 @@ class NumbaStepper:
             z_b, u_b = np.ascontiguousarray(z_b, dtype=float), np.ascontiguousarray(u_b, dtype=float)
             self.sums[:] = 0.0
             taken = self._run(chunk, times, z_b, u_b)
-            s.base_work += self.sums[0]
-            s.dissipated += self.sums[1]
+            s.base_work += self.sums[:, 0]
+            s.dissipated += self.sums[:, 1]
             s.step_count += taken
             done += taken
             if taken:
@@ -137,33 +154,35 @@ class NumbaStepper:
                 s.base_log.spill()
             if self.counts[0] < 0:
                 s.fail(f"{-self.counts[0]} candidate pairs exceed the geometric bound {len(self.first)}")
-            if not self.out[2] <= s.config.run.max_overlap:
-                s.fail_overlap(float(self.out[2]), self._describe_worst())
+            if not self.out[0] <= s.config.run.max_overlap:
+                s.fail_overlap(float(self.out[0]), self._describe_worst())
         s.state.t = s.step_count * s.dt
 
     def _run(self, chunk, times, z_b, u_b):
         s = self.simulation
         st, cfg = s.state, s.config
         log = s.base_log
-        common = (st.radius, s.forces.inverse_mass, cfg.run.gravity, cfg.cell.radius, cfg.cell.side_wall, cfg.cell.base,
-                  *self.laws, self.reference, self.half_skin2, self.cutoff, self.first, self.second, self.counts,
-                  cfg.run.max_overlap, self.sums, self.out, (log.touching, log.open, log.grain, log.table, log.count))
+        common = (st.radius, self.replica, self.inverse_mass3, self.gravity3, self.wall_reach2, cfg.cell.radius,
+                  cfg.cell.base, *self.laws, self.reference, self.half_skin2, self.cutoff, self.first, self.second,
+                  self.counts, self.cells, cfg.run.max_overlap, self.sums, self.out, self.per_replica,
+                  (log.touching, log.open, log.grain, log.table, log.count))
+        x, v = _flat(st.position), _flat(st.velocity)
         integrator = s.integrator
         if isinstance(integrator, VelocityVerlet):
-            return self.kernels.run_verlet(chunk, s.dt, times, z_b, u_b, st.position, st.velocity, integrator._a,
-                                           *common)
+            return self.kernels.run_verlet(chunk, s.dt, times, z_b, u_b, x, v, _flat(integrator._a), *common,
+                                           self.verlet_scratch)
         values = integrator.values
         pascal = np.array([[comb(m, j) for j in range(values)] for m in range(values)], dtype=float)
         alpha = np.array(CORRECTOR_COEFFICIENTS[values])
-        return self.kernels.run_gear(chunk, s.dt, times, z_b, u_b, integrator._r, alpha, pascal, FLUSH_BELOW,
-                                     st.position, st.velocity, *common)
+        return self.kernels.run_gear(chunk, s.dt, times, z_b, u_b, _flat(integrator._r, values), alpha, pascal, FLUSH_BELOW, x, v, *common,
+                                     self.gear_scratch)
 
     def checkpoint(self):
         """The pair list, counters and the last force evaluation's results, for checkpoints."""
         pairs = max(0, int(self.counts[0]))
         return {"first": self.first[:pairs].copy(), "second": self.second[:pairs].copy(),
                 "reference": self.reference.copy(), "counts": self.counts.copy(), "out": self.out.copy(),
-                "base": (self.base_position, self.base_velocity)}
+                "per_replica": self.per_replica.copy(), "base": (self.base_position, self.base_velocity)}
 
     def restore(self, state):
         """Reload a state from ``checkpoint()``."""
@@ -172,11 +191,20 @@ class NumbaStepper:
         self.reference[:] = state["reference"]
         self.counts[:] = state["counts"]
         self.out[:] = state["out"]
+        self.per_replica[:] = state["per_replica"]
         self.base_position, self.base_velocity = state["base"]
 
     def _describe_worst(self):
-        kind, a, b = int(self.out[3]), int(self.out[4]), int(self.out[5])
+        kind, a, b = int(self.out[1]), int(self.out[2]), int(self.out[3])
         return (f"grains {a} and {b}", f"grain {a} and the side wall", f"grain {a} and the base")[kind]
+
+
+def _flat(array, rows=None):
+    """A flat view of a C-contiguous array, or ``rows`` flat rows (the kernel writes through it)."""
+    flat = array.reshape(-1) if rows is None else array.reshape(rows, -1)
+    if not np.shares_memory(flat, array):
+        raise ValueError("the kernel needs C-contiguous state arrays")
+    return flat
 
 
 SUPPORTED_INTEGRATORS = (VelocityVerlet, Gear)

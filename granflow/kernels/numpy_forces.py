@@ -40,9 +40,10 @@ class ContactForces:
     """Evaluates accelerations (m/s²) for the integrator and keeps what the last evaluation saw.
 
     After each call: ``base_force`` (N, per grain, +z), ``base_velocity`` (m/s) and
-    ``base_position`` (m) at that time, ``dissipation_power`` (W, all contacts),
-    ``elastic_energy`` (J), ``max_overlap_ratio`` (largest δ / r) and ``worst`` (a description
-    of the contact with that overlap, for error messages).
+    ``base_position`` (m) at that time, ``dissipation_power`` (W, all contacts) and
+    ``elastic_energy`` (J), both per replica (shape (R,); grain i is in replica
+    ``replica_of[i]`` and only meets grains of its own replica), ``max_overlap_ratio`` (largest
+    δ / r) and ``worst`` (a description of the contact with that overlap, for error messages).
     """
 
     radius: np.ndarray
@@ -56,11 +57,14 @@ class ContactForces:
     base: bool
     gravity: float
     neighbours: NeighbourList
+    replica_of: np.ndarray = None
+    """Each grain's replica (default: all in replica 0)."""
+    replicas: int = 1
     base_force: np.ndarray = None
     base_velocity: float = 0.0
     base_position: float = 0.0
-    dissipation_power: float = 0.0
-    elastic_energy: float = 0.0
+    dissipation_power: np.ndarray = None
+    elastic_energy: np.ndarray = None
     max_overlap_ratio: float = 0.0
     worst: str = ""
     inverse_mass: np.ndarray = attrs.field(init=False)
@@ -69,11 +73,14 @@ class ContactForces:
 
     def __attrs_post_init__(self):
         self.inverse_mass = 1.0 / self.mass
+        if self.replica_of is None:
+            self.replica_of = np.zeros(len(self.radius), dtype=np.intp)
 
     def __call__(self, x, v, t):
         n = len(self.radius)
         force = np.zeros((n, 3))
-        self.dissipation_power, self.elastic_energy, self.max_overlap_ratio, self.worst = 0.0, 0.0, 0.0, ""
+        self.dissipation_power, self.elastic_energy = np.zeros(self.replicas), np.zeros(self.replicas)
+        self.max_overlap_ratio, self.worst = 0.0, ""
         self._grain_grain(x, v, force)
         if self.side_wall:
             self._side_wall(x, v, force)
@@ -105,7 +112,7 @@ class ContactForces:
         plus = np.bincount((3 * i[:, None] + _XYZ).ravel(), pair_force, size)
         minus = np.bincount((3 * j[:, None] + _XYZ).ravel(), pair_force, size)
         force += (plus - minus).reshape(-1, 3)
-        self._account(dissipation, self.grain_grain.energy(overlap), overlap / np.minimum(self.radius[i], self.radius[j]),
+        self._account(i, dissipation, self.grain_grain.energy(overlap), overlap / np.minimum(self.radius[i], self.radius[j]),
                       lambda k: f"grains {i[k]} and {j[k]}")
 
     def _side_wall(self, x, v, force):
@@ -118,7 +125,7 @@ class ContactForces:
         rate = np.einsum("ij,ij->i", v[touching, :2], outward)
         magnitude, dissipation = self.grain_wall.force(overlap[touching], rate)
         force[touching, :2] -= magnitude[:, None] * outward
-        self._account(dissipation, self.grain_wall.energy(overlap[touching]),
+        self._account(touching, dissipation, self.grain_wall.energy(overlap[touching]),
                       overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the side wall")
 
     def _base(self, x, v, force):
@@ -130,13 +137,19 @@ class ContactForces:
         magnitude, dissipation = self.grain_base.force(overlap[touching], rate)
         self.base_force[touching] = magnitude
         force[touching, 2] += magnitude
-        self._account(dissipation, self.grain_base.energy(overlap[touching]),
+        self._account(touching, dissipation, self.grain_base.energy(overlap[touching]),
                       overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base")
         return overlap
 
-    def _account(self, dissipation, energy, ratio, describe):
-        self.dissipation_power += float(dissipation.sum())
-        self.elastic_energy += float(energy.sum())
+    def base_force_per_replica(self):
+        """Σ of the base forces (N) on each replica's grains at the last evaluation, shape (R,)."""
+        return np.bincount(self.replica_of, self.base_force, self.replicas)
+
+    def _account(self, grains, dissipation, energy, ratio, describe):
+        """Add contacts' damping power (W) and elastic energy (J) to their grains' replicas."""
+        replica = self.replica_of[grains]
+        self.dissipation_power += np.bincount(replica, dissipation, self.replicas)
+        self.elastic_energy += np.bincount(replica, energy, self.replicas)
         k = int(np.argmax(ratio))
         if ratio[k] > self.max_overlap_ratio:
             self.max_overlap_ratio = float(ratio[k])
@@ -156,7 +169,8 @@ class NumpyStepper:
 
     @property
     def elastic_energy(self):
-        return self.forces.elastic_energy
+        """Elastic energy (J) per replica at the last force evaluation, shape (R,)."""
+        return self.forces.elastic_energy.copy()
 
     @property
     def base_position(self):
@@ -178,7 +192,7 @@ class NumpyStepper:
             for _ in range(steps):
                 s.integrator.step(x, v, s.step_count * dt, dt, forces)
                 s.step_count += 1
-                s.base_work += float(forces.base_force.sum()) * forces.base_velocity * dt
+                s.base_work += forces.base_force_per_replica() * forces.base_velocity * dt
                 s.dissipated += forces.dissipation_power * dt
                 if not forces.max_overlap_ratio <= bound:
                     s.fail_overlap(forces.max_overlap_ratio, forces.worst)

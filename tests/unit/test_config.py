@@ -31,6 +31,8 @@ def cli_error(capsys, *argv):
     ("run.duration=.nan", "run.duration: must be finite"),
     ("run.seed=1.5", "run.seed: must be an integer"),
     ("run.bogus=1", "run.bogus: unknown key"),
+    ("run.replicas=0", "run.replicas: must be >= 1"),
+    ("run.replicas=2.5", "run.replicas: must be an integer"),
     ("grains.count=0", "grains.count: must be >= 1"),
     ("grains.radius=-2e-3", "grains.radius: must be > 0"),
     ("grains.mass=heavy", "grains.mass: must be a number"),
