@@ -1,7 +1,6 @@
 """The cell (cylindrical side wall, flat base, open top), grain insertion and pair search."""
 import attrs
 import numpy as np
-from scipy.spatial import cKDTree
 
 from granflow.errors import ConfigError
 
@@ -69,6 +68,8 @@ class NeighbourList:
         return np.einsum("ij,ij->i", moved, moved).max() > (0.5 * self.skin) ** 2
 
     def _build(self, position):
+        from scipy.spatial import cKDTree  # imported on use: the compiled backend never needs it
+
         size = self.group_size or len(position)
         pairs = np.concatenate([start + cKDTree(position[start:start + size]).query_pairs(
             self.reach + self.skin, output_type="ndarray").reshape(-1, 2) for start in range(0, len(position), size)])

@@ -277,7 +277,7 @@ class Simulation:
         """Evaluate the forces once at the current state and prepare the integrator (what
         ``run`` does first; call it before ``advance`` when stepping by hand)."""
         self.integrator.start(self.state.position, self.state.velocity, self.step_count * self.dt, self.dt,
-                              self.forces)
+                              self.stepper.accelerations)
 
     def advance(self, steps):
         """Advance the state ``steps`` time steps with the run's backend (no output written)."""
@@ -354,7 +354,19 @@ def _without_output_path(config_dict):
 
 def _progress_bar(total, progress):
     """A tqdm bar on a terminal (``progress=None``: when stderr is a TTY), else a no-op."""
+    enabled = sys.stderr.isatty() if progress is None else progress
+    if not enabled:
+        return _NoProgress()
     from tqdm import tqdm
 
-    enabled = sys.stderr.isatty() if progress is None else progress
-    return tqdm(total=total, disable=not enabled, unit="step", unit_scale=True, smoothing=0.1, mininterval=0.5)
+    return tqdm(total=total, unit="step", unit_scale=True, smoothing=0.1, mininterval=0.5)
+
+
+class _NoProgress:
+    """The progress bar of a run that shows none (tqdm is not imported)."""
+
+    def update(self, steps):
+        pass
+
+    def close(self):
+        pass

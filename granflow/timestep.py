@@ -1,6 +1,8 @@
 """Time-step selection: ``dt: auto`` and the too-large-step warning."""
 import warnings
 
+import numpy as np
+
 from granflow.config.schema import PAIR_TYPES
 
 AUTO_FRACTION = 100
@@ -29,3 +31,9 @@ def resolve_time_step(config):
                       f"({t_c:.3g} s); results may be inaccurate (dt: auto gives {t_c / AUTO_FRACTION:.3g} s)",
                       stacklevel=2)
     return float(config.run.dt)
+
+
+def step_end_times(first_step, count, dt):
+    """The times (s) at the end of ``count`` steps from step ``first_step``: (k + 1) dt, computed
+    as k dt + dt, the way the integrators form t + dt (so both backends see the same base motion)."""
+    return (first_step + np.arange(count)) * dt + dt

@@ -1,7 +1,7 @@
 """Damping calibration: the damping that gives a target restitution at one impact speed."""
 import functools
-
-from scipy.optimize import brentq
+import hashlib
+import json
 
 from granflow.contact.impact import impact
 from granflow.errors import ConfigError
@@ -28,6 +28,7 @@ def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_v
     parameters.pop(name, None)
     if restitution == 1.0:
         return 0.0
+    from scipy.optimize import brentq  # imported on use (~0.5 s): cached calibrations skip it
 
     def excess(damping):
         trial = law_cls(**parameters, **{name: damping})
@@ -62,6 +63,26 @@ def _law_class(law):
 
 @functools.lru_cache(maxsize=256)
 def calibrate_cached(law, restitution, velocity, effective_mass):
-    """``calibrate`` for a law instance (its damping ignored), memoised: sweeps and repeated
-    config loads calibrate each distinct pair type once per process."""
-    return calibrate(law, restitution, velocity, effective_mass)
+    """``calibrate`` for a law instance (its damping ignored), memoised in the process and on
+    disk (``granflow.cache``, keyed on the law's parameters and the source of the law, the
+    impact model and the integrator): sweeps, repeated config loads and later runs calibrate
+    each distinct pair type once."""
+    from granflow import cache
+    from granflow.contact import impact as impact_module
+    from granflow.integrate import verlet
+
+    key = json.dumps({"law": f"{type(law).__module__}.{type(law).__qualname__}",
+                      "parameters": [repr(value) for value in law.parameters()], "restitution": repr(restitution),
+                      "velocity": repr(velocity), "effective_mass": repr(effective_mass),
+                      "source": cache.source_digest(type(law), impact_module, verlet, calibrate, _initial_damping_scale)},
+                     sort_keys=True)
+    path = cache.cache_dir("calibration") / f"{hashlib.sha256(key.encode()).hexdigest()[:24]}.json"
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        if stored["key"] == key:
+            return float.fromhex(stored["damping"])
+    except (OSError, ValueError, KeyError):
+        pass
+    damping = calibrate(law, restitution, velocity, effective_mass)
+    cache.write_atomically(path, json.dumps({"key": key, "damping": float(damping).hex()}))
+    return damping

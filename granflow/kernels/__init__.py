@@ -28,12 +28,12 @@ def make_stepper(simulation):
 def _compiled_stepper(simulation):
     from numba.core.errors import NumbaError
 
-    from granflow.kernels.numba_backend import NumbaStepper, load_kernels, warm_up
+    from granflow.kernels.numba_backend import NumbaStepper, load_kernels
 
     laws = [simulation.config.contacts[pair].law for pair in ("grain_grain", "grain_wall", "grain_base")]
     try:
-        kernels = load_kernels([type(law) for law in laws])
-        warm_up(kernels, laws)
+        stepper = NumbaStepper(simulation, load_kernels([type(law) for law in laws]))
+        stepper.warm_up()
     except NumbaError as exc:
         names = ", ".join(sorted({law.name for law in laws}))
         first_line = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
@@ -42,4 +42,4 @@ def _compiled_stepper(simulation):
         from granflow.kernels.numpy_forces import NumpyStepper
 
         return "numpy", NumpyStepper(simulation)
-    return "numba", NumbaStepper(simulation, kernels)
+    return "numba", stepper

@@ -29,9 +29,7 @@ import math
 import numpy as np
 from numba import njit
 
-TOUCH_MARGIN = 1.0 + 1e-12
-"""Pairs with squared distance ≥ (r_i + r_j)² × TOUCH_MARGIN cannot overlap; the rest are tested
-on the same overlap δ = r_i + r_j − |d| > 0 as the numpy backend, so both select the same pairs."""
+from granflow.kernels.numpy_forces import TOUCH_MARGIN
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``out``: largest overlap / radius, its contact's kind (0 pair, 1 wall, 2 base, −1
 none) and the grains a, b (−1: none) of that contact."""
@@ -287,6 +285,21 @@ def accumulate(per_replica, u_b, dt, sums):
     for r in range(per_replica.shape[0]):
         sums[r, 0] += per_replica[r, BASE_FORCE] * u_b * dt
         sums[r, 1] += per_replica[r, POWER] * dt
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def evaluate(t, dt, x, v, a, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall_reach2, cell_radius, base, pg, pw,
+             pb, reference, half_skin2, cutoff, first, second, counts, cells, out, per_replica, log, scratch):
+    """One force evaluation at (x, v, t) into ``a`` (the integrators' start), refreshing the
+    pair list as a step would; ``log`` is written to (give a scratch copy to keep it unchanged).
+    Returns False when the pair arrays are too small."""
+    plus, minus, near, moved = scratch
+    if not refresh_pairs(x, moved_too_far(x, reference, moved, half_skin2), reference, replica, per_replica.shape[0],
+                         cutoff, first, second, counts, cells):
+        return False
+    forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall_reach2, cell_radius, base, pg, pw, pb,
+           first, second, counts[0], a, plus, minus, near, out, per_replica, log)
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

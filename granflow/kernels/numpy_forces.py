@@ -10,8 +10,12 @@ import attrs
 import numpy as np
 
 from granflow.geometry import NeighbourList
+from granflow.timestep import step_end_times
 
 _XYZ = np.arange(3)
+TOUCH_MARGIN = 1.0 + 1e-12
+"""Pairs with squared distance ≥ (r_i + r_j)² × TOUCH_MARGIN cannot overlap; the rest are tested
+on the overlap δ = r_i + r_j − |d| > 0 (both backends, so both select the same pairs)."""
 
 
 @attrs.frozen
@@ -68,11 +72,17 @@ class ContactForces:
     max_overlap_ratio: float = 0.0
     worst: str = ""
     inverse_mass: np.ndarray = attrs.field(init=False)
+    _wall_reach2: np.ndarray = attrs.field(init=False)
+    _pairs_seen: int = attrs.field(default=-1, init=False)
+    _reach: np.ndarray = attrs.field(default=None, init=False)
+    _reach2: np.ndarray = attrs.field(default=None, init=False)
     log: object = None
     """A BaseContactLog to record grain–base episodes in, or None (e.g. while Gear starts)."""
 
     def __attrs_post_init__(self):
         self.inverse_mass = 1.0 / self.mass
+        reach = self.cell_radius - self.radius  # beyond ρ² = reach² a grain may touch the wall
+        self._wall_reach2 = np.where(reach > 0.0, reach * reach, -1.0)
         if self.replica_of is None:
             self.replica_of = np.zeros(len(self.radius), dtype=np.intp)
 
@@ -97,13 +107,22 @@ class ContactForces:
 
     def _grain_grain(self, x, v, force):
         i, j = self.neighbours.pairs(x)
+        if self._pairs_seen != self.neighbours.builds:  # a new pair list: its contact distances
+            self._pairs_seen = self.neighbours.builds
+            self._reach = self.radius[i] + self.radius[j]
+            self._reach2 = self._reach * self._reach * TOUCH_MARGIN
         d = x[i] - x[j]
-        dist = np.sqrt(np.einsum("ij,ij->i", d, d))
-        overlap = self.radius[i] + self.radius[j] - dist
-        touching = overlap > 0.0
-        if not touching.any():
+        dist2 = np.einsum("ij,ij->i", d, d)
+        near = np.flatnonzero(dist2 < self._reach2)
+        if near.size == 0:
             return
-        i, j, d, dist, overlap = i[touching], j[touching], d[touching], dist[touching], overlap[touching]
+        dist = np.sqrt(dist2[near])
+        overlap = self._reach[near] - dist
+        touching = near[overlap > 0.0]
+        if touching.size == 0:
+            return
+        kept = overlap > 0.0
+        i, j, d, dist, overlap = i[touching], j[touching], d[touching], dist[kept], overlap[kept]
         normal = d / dist[:, None]
         rate = -np.einsum("ij,ij->i", v[i] - v[j], normal)
         magnitude, dissipation = self.grain_grain.force(overlap, rate)
@@ -116,17 +135,22 @@ class ContactForces:
                       lambda k: f"grains {i[k]} and {j[k]}")
 
     def _side_wall(self, x, v, force):
-        rho = np.sqrt(x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1])
-        overlap = rho + self.radius - self.cell_radius
-        touching = np.flatnonzero(overlap > 0.0)
+        xy = x[:, :2]
+        near = np.flatnonzero(np.einsum("ij,ij->i", xy, xy) > self._wall_reach2)  # cheap test first
+        if near.size == 0:
+            return
+        rho = np.sqrt(np.einsum("ij,ij->i", xy[near], xy[near]))
+        overlap = rho + self.radius[near] - self.cell_radius
+        kept = overlap > 0.0
+        touching, rho, overlap = near[kept], rho[kept], overlap[kept]
         if touching.size == 0:
             return
-        outward = x[touching, :2] / rho[touching, None]
+        outward = x[touching, :2] / rho[:, None]
         rate = np.einsum("ij,ij->i", v[touching, :2], outward)
-        magnitude, dissipation = self.grain_wall.force(overlap[touching], rate)
+        magnitude, dissipation = self.grain_wall.force(overlap, rate)
         force[touching, :2] -= magnitude[:, None] * outward
-        self._account(touching, dissipation, self.grain_wall.energy(overlap[touching]),
-                      overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the side wall")
+        self._account(touching, dissipation, self.grain_wall.energy(overlap), overlap / self.radius[touching],
+                      lambda k: f"grain {touching[k]} and the side wall")
 
     def _base(self, x, v, force):
         overlap = self.base_position + self.radius - x[:, 2]
@@ -156,6 +180,28 @@ class ContactForces:
             self.worst = describe(k)
 
 
+MOTION_CHUNK_STEPS = 4096
+"""Steps whose base motion the numpy stepper tabulates at once (one vectorised driver call)."""
+
+
+class TabulatedMotion:
+    """A driver's motion at the end times of the coming steps, computed at once: ``motion(t)``
+    returns the next tabulated entry when t is its time, and asks the driver otherwise."""
+
+    def __init__(self, driver, times):
+        self.driver = driver
+        self.times = times
+        self.position, self.velocity, self.acceleration = driver.motion(times)
+        self.next = 0
+
+    def motion(self, t):
+        k = self.next
+        if k < len(self.times) and t == self.times[k]:
+            self.next = k + 1
+            return self.position[k], self.velocity[k], self.acceleration[k]
+        return self.driver.motion(t)
+
+
 class NumpyStepper:
     """Advances a Simulation one integrator step at a time with ``ContactForces`` (the reference).
 
@@ -166,6 +212,8 @@ class NumpyStepper:
     def __init__(self, simulation):
         self.simulation = simulation
         self.forces = simulation.forces
+        self.accelerations = simulation.forces
+        """Accelerations (m/s²) at (x, v, t) without logging episodes (the integrators' start)."""
 
     @property
     def elastic_energy(self):
@@ -187,16 +235,23 @@ class NumpyStepper:
     def advance(self, steps):
         s, forces = self.simulation, self.forces
         x, v, dt, bound = s.state.position, s.state.velocity, s.dt, s.config.run.max_overlap
+        driver = forces.driver
         forces.log = s.base_log
         try:
-            for _ in range(steps):
-                s.integrator.step(x, v, s.step_count * dt, dt, forces)
-                s.step_count += 1
-                s.base_work += forces.base_force_per_replica() * forces.base_velocity * dt
-                s.dissipated += forces.dissipation_power * dt
-                if not forces.max_overlap_ratio <= bound:
-                    s.fail_overlap(forces.max_overlap_ratio, forces.worst)
+            done = 0
+            while done < steps:
+                chunk = min(MOTION_CHUNK_STEPS, steps - done)
+                forces.driver = TabulatedMotion(driver, step_end_times(s.step_count, chunk, dt))
+                for _ in range(chunk):
+                    s.integrator.step(x, v, s.step_count * dt, dt, forces)
+                    s.step_count += 1
+                    s.base_work += forces.base_force_per_replica() * forces.base_velocity * dt
+                    s.dissipated += forces.dissipation_power * dt
+                    if not forces.max_overlap_ratio <= bound:
+                        s.fail_overlap(forces.max_overlap_ratio, forces.worst)
+                done += chunk
         finally:
+            forces.driver = driver
             forces.log = None
             s.state.t = s.step_count * dt
 

@@ -21,7 +21,7 @@ def test_elastic_free_grains_conserve_energy_and_momentum(load_paper, tmp_path):
     simulation.run(output=tmp_path / "free.nc")
     scale = float(np.sum(simulation.state.mass * np.linalg.norm(simulation.state.velocity, axis=1)))
     assert np.allclose(simulation.state.momentum(), momentum, atol=1e-12 * scale)
-    final = simulation.state.kinetic_energy() + simulation.forces.elastic_energy
+    final = simulation.state.kinetic_energy() + simulation.stepper.elastic_energy[0]
     assert final == pytest.approx(energy, rel=1e-4)
     import xarray as xr
 

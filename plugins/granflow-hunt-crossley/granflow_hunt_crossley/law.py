@@ -22,7 +22,6 @@ import math
 
 import attrs
 import numpy as np
-from scipy.optimize import brentq
 
 from granflow.contact.base import ContactLaw, hertz_contact_time, nonnegative_finite, parameter
 
@@ -52,6 +51,8 @@ class HuntCrossley(ContactLaw):
 def restitution(alpha, velocity):
     """Exact restitution of a binary Hunt–Crossley impact, α in s/m, impact speed in m/s
     (independent of the stiffness and of the mass)."""
+    from scipy.optimize import brentq  # imported here: scipy.optimize takes ~0.5 s to import
+
     x = 1.5 * alpha * velocity
     if x == 0.0:
         return 1.0

@@ -38,8 +38,6 @@ from pathlib import Path
 
 import attrs
 import numpy as np
-from scipy.integrate import cumulative_trapezoid, trapezoid
-from scipy.interpolate import CubicSpline
 
 from granflow.drive import Driver
 from granflow.errors import ConfigError, InputError
@@ -79,7 +77,7 @@ class Record:
     """A replayable trajectory: the shifted position spline (m, over t in s), the record length
     (s), the shift added to the recorded positions (m), the stroke (m) and peak velocity (m/s)."""
 
-    spline: CubicSpline
+    spline: object  # a scipy.interpolate.CubicSpline
     duration: float
     offset: float
     stroke: float
@@ -88,6 +86,8 @@ class Record:
     @classmethod
     def from_samples(cls, t, values, kind, periodic):
         """From sample times (s, strictly increasing) and positions (m) or accelerations (m/s²)."""
+        from scipy.interpolate import CubicSpline  # imported on use: granflow starts without scipy
+
         t = t - t[0]
         if periodic:
             t, values = np.append(t, t[-1] * len(t) / (len(t) - 1)), np.append(values, values[0])
@@ -106,6 +106,8 @@ class Record:
 def integrate_acceleration(t, acceleration, periodic):
     """Bounded positions (m) at times ``t`` (s, from 0) from accelerations (m/s²), integrated
     twice by the trapezoidal rule (see the module docstring for how they are kept bounded)."""
+    from scipy.integrate import cumulative_trapezoid, trapezoid
+
     def integral(y):
         return cumulative_trapezoid(y, t, initial=0.0)
 

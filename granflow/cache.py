@@ -1,0 +1,30 @@
+"""granflow's on-disk cache: generated kernels and calibrated dampings, keyed on source code.
+
+Everything lives under ``$GRANFLOW_CACHE_DIR`` (default ``~/.cache/granflow``); deleting it
+costs only recompilation and recalibration. Keys include a digest of the code that produced an
+entry, so an edited contact law or integrator never reuses a stale result.
+"""
+import hashlib
+import inspect
+import os
+from pathlib import Path
+
+
+def cache_dir(kind):
+    """The cache directory for entries of ``kind`` (e.g. ``"kernels"``), created if missing."""
+    directory = Path(os.environ.get("GRANFLOW_CACHE_DIR", Path.home() / ".cache" / "granflow")) / kind
+    directory.mkdir(parents=True, exist_ok=True)
+    return directory
+
+
+def source_digest(*objects):
+    """A short digest of the source code of functions, classes or modules."""
+    code = "".join(inspect.getsource(item) for item in objects)
+    return hashlib.sha256(code.encode()).hexdigest()[:16]
+
+
+def write_atomically(path, text):
+    """Write ``text`` to ``path`` so that concurrent readers never see a partial file."""
+    temporary = path.with_suffix(f".{os.getpid()}.tmp")
+    temporary.write_text(text, encoding="utf-8")
+    temporary.replace(path)
