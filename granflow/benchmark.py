@@ -35,24 +35,26 @@ def step_cost(simulation, steps, repeats, started=False):
     return statistics.median(times)
 
 
-def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, backend="numba"):
-    """Rows of (grains, µs per step, steps per s, particle-steps per s); about ``budget`` s each.
-    The beds are first settled onto the base (0.05 s) so the contacts are those of a running bed."""
+def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, backend="numba", replicas=1):
+    """Rows of (grains per replica, replicas, µs per step, steps per s, particle-steps per s);
+    about ``budget`` s each. The beds are first settled onto the base (0.05 s) so the contacts
+    are those of a running bed. With ``replicas`` > 1 each step advances that many beds."""
     rows = []
     for grains in sizes:
-        simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}"])
+        simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}",
+                                                          f"run.replicas={replicas}"])
         settle = step_cost(simulation, 20, 1)
         simulation.advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))
         probe = step_cost(simulation, 20, 1)
         steps = max(10, int(budget / repeats / probe))
         cost = step_cost(simulation, steps, repeats, started=True)
-        rows.append((grains, cost * 1e6, 1.0 / cost, grains / cost))
+        rows.append((grains, replicas, cost * 1e6, 1.0 / cost, grains * replicas / cost))
     return rows
 
 
 def format_table(rows, backend):
     """The rows as a fixed-width table."""
-    lines = [f"{'backend':<8} {'grains':>7} {'us/step':>10} {'steps/s':>12} {'particle-steps/s':>17}"]
-    for grains, micros, rate, particle_rate in rows:
-        lines.append(f"{backend:<8} {grains:>7} {micros:>10.3f} {rate:>12.0f} {particle_rate:>17.3e}")
+    lines = [f"{'backend':<8} {'grains':>7} {'replicas':>8} {'us/step':>10} {'steps/s':>12} {'particle-steps/s':>17}"]
+    for grains, replicas, micros, rate, particle_rate in rows:
+        lines.append(f"{backend:<8} {grains:>7} {replicas:>8} {micros:>10.3f} {rate:>12.0f} {particle_rate:>17.3e}")
     return "\n".join(lines)

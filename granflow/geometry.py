@@ -45,8 +45,10 @@ def _clear(placed, neighbours, candidate, contact2):
 
 @attrs.define(eq=False)
 class NeighbourList:
-    """Verlet list: all grain pairs closer than 2 r_max + skin, rebuilt when any grain has
-    moved more than skin/2 since the last build (then no contact can be missed)."""
+    """Verlet list: all grain pairs closer than 2 r_max + skin, rebuilt when a grain has moved
+    along some axis by more than (skin/2)/√3 since the last build. Then no grain has moved
+    more than skin/2 in all (so no contact can be missed); the per-axis test is what the
+    compiled kernel evaluates in its vectorised integration loop, and both backends use it."""
 
     reach: float
     skin: float
@@ -63,9 +65,14 @@ class NeighbourList:
             self._build(position)
         return self.first, self.second
 
+    @property
+    def axis_limit2(self):
+        """The squared displacement along one axis (m²) beyond which the list is rebuilt."""
+        return (0.5 * self.skin) ** 2 / 3.0
+
     def _moved_too_far(self, position):
         moved = position - self.reference
-        return np.einsum("ij,ij->i", moved, moved).max() > (0.5 * self.skin) ** 2
+        return (moved * moved).max() > self.axis_limit2
 
     def _build(self, position):
         from scipy.spatial import cKDTree  # imported on use: the compiled backend never needs it

@@ -6,16 +6,27 @@ def add_arguments(parser):
     parser.add_argument("--sizes", default="40,1000,10000", help="comma-separated grain counts")
     parser.add_argument("--repeats", type=int, default=5, help="timed blocks per size (the median is shown)")
     parser.add_argument("--backends", default="numpy,numba", help="comma-separated backends")
+    parser.add_argument("--replicas", default="1", help="comma-separated replica counts (run.replicas)")
 
 
 def main(args):
     from granflow.benchmark import bench_table, format_table
+
+    sizes, replica_counts = _integers("--sizes", args.sizes), _integers("--replicas", args.replicas)
+    for backend in args.backends.split(","):
+        rows = [row for replicas in replica_counts
+                for row in bench_table(args.config, sizes, args.repeats, backend=backend, replicas=replicas)]
+        print(format_table(rows, backend), flush=True)
+    return 0
+
+
+def _integers(option, text):
     from granflow.errors import InputError
 
     try:
-        sizes = tuple(int(size) for size in args.sizes.split(","))
+        values = tuple(int(value) for value in text.split(","))
     except ValueError:
-        raise InputError(f"--sizes: expected comma-separated integers, got {args.sizes!r}") from None
-    for backend in args.backends.split(","):
-        print(format_table(bench_table(args.config, sizes, args.repeats, backend=backend), backend), flush=True)
-    return 0
+        raise InputError(f"{option}: expected comma-separated integers, got {text!r}") from None
+    if min(values) < 1:
+        raise InputError(f"{option}: expected positive integers, got {text!r}")
+    return values

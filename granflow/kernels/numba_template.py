@@ -114,18 +114,19 @@ def build_pairs(x, replica, replicas, cutoff, first, second, cells):
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall_reach2, cell_radius, base, pg, pw, pb,
+def forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass, gravity, wall_reach2, cell_radius, base, pg, pw, pb,
            first, second, pair_count, acceleration, plus, minus, near, out, per_replica, log):
     """Accelerations (m/s², flat 3N) at time t into ``acceleration``; grain–base episodes into
     ``log`` = (touching, open, grain, table, count), the arrays of
     ``granflow.kernels.base_contacts.BaseContactLog``, updated as its ``record`` does; ``out``
     and ``per_replica`` as described by OUT_* and the per-replica columns above.
 
-    ``inverse_mass3``, ``gravity3``: 1/m (1/kg) and the gravity (m/s², on z only) per (grain,
-    axis); ``wall_reach2``: the squared distance from the axis (m²) beyond which a grain may
-    touch the side wall (−1 when it always may, +inf without a wall). ``plus``, ``minus``,
-    ``near``: scratch. The per-grain work runs in flat loops that vectorise; only grains near
-    the wall or the base, or still in a base episode, take the branchy path."""
+    ``inverse_mass``: 1/m per grain (1/kg); ``gravity`` (m/s², down); ``wall_reach2``: the
+    squared distance from the axis (m²) beyond which a grain may touch the side wall (−1 when
+    it always may, +inf without a wall). ``plus``, ``minus`` (3N), ``near`` (N): scratch;
+    ``plus`` and ``minus`` must be zero on entry and are left zero. The per-grain work runs in
+    flat loops that vectorise; only grains near the wall or the base, or still in a base
+    episode, take the branchy path."""
     n = radius.shape[0]
     worst = 0.0
     out[OUT_KIND] = -1.0
@@ -133,9 +134,6 @@ def forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall
         per_replica[r, POWER] = 0.0
         per_replica[r, ELASTIC] = 0.0
         per_replica[r, BASE_FORCE] = 0.0
-    for e in range(3 * n):
-        plus[e] = 0.0
-        minus[e] = 0.0
     for p in range(pair_count):
         i = first[p]
         j = second[p]
@@ -205,8 +203,12 @@ def forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall
                 log_touch(log, i, t, dt, overlap, v[3 * i + 2], u_b, f)
             elif touching[i]:
                 log_end(log, i, t, v[3 * i + 2], u_b)
-    for e in range(3 * n):
-        acceleration[e] = plus[e] * inverse_mass3[e] - gravity3[e]
+    for i in range(n):  # the accelerations; plus and minus are zeroed for the next call
+        for k in range(3):
+            acceleration[3 * i + k] = plus[3 * i + k] * inverse_mass[i]
+            plus[3 * i + k] = 0.0
+            minus[3 * i + k] = 0.0
+        acceleration[3 * i + 2] -= gravity
     out[OUT_WORST] = worst
 
 
@@ -244,28 +246,20 @@ def log_end(log, i, t, grain_velocity, base_velocity):
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def moved_too_far(x, reference, moved, half_skin2):
-    """Whether a grain moved more than skin/2 since the last pair build (``moved``: scratch, 3N)."""
+def moved_too_far(x, reference, axis_limit2):
+    """Whether a grain moved along some axis by more than √``axis_limit2`` since the last
+    pair build (see ``granflow.geometry.NeighbourList``)."""
+    far = 0
     for e in range(x.shape[0]):
         d = x[e] - reference[e]
-        moved[e] = d * d
-    return count_far(moved, half_skin2) > 0
-
-
-@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def count_far(moved, half_skin2):
-    """The number of grains whose squared displacement (m², summed from ``moved``) exceeds
-    ``half_skin2`` (an integer count vectorises; a running maximum would not)."""
-    far = 0
-    for i in range(moved.shape[0] // 3):
-        far += moved[3 * i] + moved[3 * i + 1] + moved[3 * i + 2] > half_skin2
-    return far
+        far += d * d > axis_limit2  # an integer count vectorises; an early exit would not
+    return far > 0
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def refresh_pairs(x, far, reference, replica, replicas, cutoff, first, second, counts, cells):
-    """Rebuild the pair list if ``far`` (a grain moved more than skin/2 since the last build)
-    or none was built; returns False when the pair arrays are too small (``counts[0]`` then
+    """Rebuild the pair list if ``far`` (a grain moved too far since the last build) or none
+    was built; returns False when the pair arrays are too small (``counts[0]`` then
     holds −(pairs found))."""
     if counts[0] >= 0 and not far:
         return True
@@ -288,28 +282,28 @@ def accumulate(per_replica, u_b, dt, sums):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def evaluate(t, dt, x, v, a, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall_reach2, cell_radius, base, pg, pw,
-             pb, reference, half_skin2, cutoff, first, second, counts, cells, out, per_replica, log, scratch):
+def evaluate(t, dt, x, v, a, z_b, u_b, radius, replica, inverse_mass, gravity, wall_reach2, cell_radius, base, pg, pw,
+             pb, reference, axis_limit2, cutoff, first, second, counts, cells, out, per_replica, log, scratch):
     """One force evaluation at (x, v, t) into ``a`` (the integrators' start), refreshing the
     pair list as a step would; ``log`` is written to (give a scratch copy to keep it unchanged).
     Returns False when the pair arrays are too small."""
-    plus, minus, near, moved = scratch
-    if not refresh_pairs(x, moved_too_far(x, reference, moved, half_skin2), reference, replica, per_replica.shape[0],
-                         cutoff, first, second, counts, cells):
+    plus, minus, near = scratch
+    if not refresh_pairs(x, moved_too_far(x, reference, axis_limit2), reference, replica, per_replica.shape[0], cutoff,
+                         first, second, counts, cells):
         return False
-    forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass3, gravity3, wall_reach2, cell_radius, base, pg, pw, pb,
+    forces(t, dt, x, v, z_b, u_b, radius, replica, inverse_mass, gravity, wall_reach2, cell_radius, base, pg, pw, pb,
            first, second, counts[0], a, plus, minus, near, out, per_replica, log)
     return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, replica, inverse_mass3, gravity3, wall_reach2, cell_radius,
-               base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, cells, bound, sums, out,
+def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, replica, inverse_mass, gravity, wall_reach2, cell_radius,
+               base, pg, pw, pb, reference, axis_limit2, cutoff, first, second, counts, cells, bound, sums, out,
                per_replica, log, scratch):
     """Advance ``steps`` velocity-Verlet steps (see ``granflow.integrate.verlet``). ``z_b``,
     ``u_b``: base position and velocity at the end of each step. ``sums`` (R, 2) accumulates
     [base work (J), dissipated energy (J)] per replica. ``scratch`` = (v_pred, plus, minus,
-    near, moved). Returns the steps done: fewer when the pair arrays overflow (``counts[0]`` <
+    near). Returns the steps done: fewer when the pair arrays overflow (``counts[0]`` <
     0; cannot happen below the overlap bound) or the overlap bound is exceeded
     (``out[OUT_WORST]`` > bound) or the episode log must be drained.
 
@@ -317,13 +311,14 @@ def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, replica, inverse_mas
     and drift (the same operations, in the same order, per element), and the displacement since
     the last pair build is measured in that pass too.
     """
-    v_pred, plus, minus, near, moved = scratch
+    v_pred, plus, minus, near = scratch
     m = x.shape[0]
     n = radius.shape[0]
     half = 0.5 * dt
     done = steps
     for s in range(steps):
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
+        far = 0
         for e in range(m):
             speed = v[e] + finish * a[e]
             v_pred[e] = speed + dt * a[e]
@@ -332,12 +327,11 @@ def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, replica, inverse_mas
             position = x[e] + dt * speed
             x[e] = position
             d = position - reference[e]
-            moved[e] = d * d
-        far = count_far(moved, half_skin2) > 0
-        if not refresh_pairs(x, far, reference, replica, per_replica.shape[0], cutoff, first, second, counts, cells):
+            far += d * d > axis_limit2  # as moved_too_far
+        if not refresh_pairs(x, far > 0, reference, replica, per_replica.shape[0], cutoff, first, second, counts, cells):
             done = s
             break
-        forces(times[s], dt, x, v_pred, z_b[s], u_b[s], radius, replica, inverse_mass3, gravity3, wall_reach2,
+        forces(times[s], dt, x, v_pred, z_b[s], u_b[s], radius, replica, inverse_mass, gravity, wall_reach2,
                cell_radius, base, pg, pw, pb, first, second, counts[0], a, plus, minus, near, out, per_replica, log)
         accumulate(per_replica, u_b[s], dt, sums)
         if not out[OUT_WORST] <= bound or log[4][0] > log[3].shape[0] - n:  # guard, or the log needs draining
@@ -350,13 +344,13 @@ def run_verlet(steps, dt, times, z_b, u_b, x, v, a, radius, replica, inverse_mas
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, flush_below, x, v, radius, replica, inverse_mass3, gravity3,
-             wall_reach2, cell_radius, base, pg, pw, pb, reference, half_skin2, cutoff, first, second, counts, cells,
+def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, flush_below, x, v, radius, replica, inverse_mass, gravity,
+             wall_reach2, cell_radius, base, pg, pw, pb, reference, axis_limit2, cutoff, first, second, counts, cells,
              bound, sums, out, per_replica, log, scratch):
     """Advance ``steps`` Gear predictor–corrector steps on the scaled derivatives ``r``
     (values, 3N) (see ``granflow.integrate.gear``; ``flush_below`` its FLUSH_BELOW); otherwise
-    as ``run_verlet``, with ``scratch`` = (velocity, a, plus, minus, near, moved)."""
-    velocity, a, plus, minus, near, moved = scratch
+    as ``run_verlet``, with ``scratch`` = (velocity, a, plus, minus, near)."""
+    velocity, a, plus, minus, near = scratch
     values, m = r.shape[0], r.shape[1]
     n = radius.shape[0]
     for s in range(steps):
@@ -368,10 +362,10 @@ def run_gear(steps, dt, times, z_b, u_b, r, alpha, pascal, flush_below, x, v, ra
         for e in range(m):
             x[e] = r[0, e]
             velocity[e] = r[1, e] / dt
-        if not refresh_pairs(x, moved_too_far(x, reference, moved, half_skin2), reference, replica,
+        if not refresh_pairs(x, moved_too_far(x, reference, axis_limit2), reference, replica,
                              per_replica.shape[0], cutoff, first, second, counts, cells):
             return s
-        forces(times[s], dt, x, velocity, z_b[s], u_b[s], radius, replica, inverse_mass3, gravity3, wall_reach2,
+        forces(times[s], dt, x, velocity, z_b[s], u_b[s], radius, replica, inverse_mass, gravity, wall_reach2,
                cell_radius, base, pg, pw, pb, first, second, counts[0], a, plus, minus, near, out, per_replica, log)
         for e in range(m):
             delta = 0.5 * dt * dt * a[e] - r[2, e]
