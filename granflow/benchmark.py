@@ -43,7 +43,8 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
     for grains in sizes:
         simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}",
                                                           f"run.replicas={replicas}"])
-        settle = step_cost(simulation, 20, 1)
+        step_cost(simulation, 20, 1)  # the first steps pay one-off costs (imports, the first pair build)
+        settle = step_cost(simulation, 20, 1, started=True)
         simulation.advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))
         probe = step_cost(simulation, 20, 1)
         steps = max(10, int(budget / repeats / probe))

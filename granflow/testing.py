@@ -69,8 +69,9 @@ def check_contact_law(law, radius=2.3e-3, mass=6.74e-6, velocity=0.54, numba=Non
     extreme_overlap
         F and E finite up to δ = radius/2 at every rate; F(δ, 0) and E(δ) non-decreasing in δ.
     numba
-        the class is importable by module and name, ``numba.njit(error_model="numpy")``
-        compiles ``normal_force`` and ``elastic_energy`` (as the compiled backend does) and,
+        the class is importable by module and name, ``numba.njit(error_model="numpy",
+        _nrt=False)`` compiles ``normal_force`` and ``elastic_energy`` (as the compiled backend
+        does: without reference counting, so they may not allocate arrays) and,
         called with floats, they equal the numpy results to 1e-12.
     contact_time
         ``contact_time(mass, v)`` is positive and finite at the impact speeds.
@@ -268,7 +269,7 @@ def _check_numba(cls, parameters, required, radius, velocity):
               cls.elastic_energy: [(0.01 * radius,), (0.0,)]}
     for function, arguments in points.items():
         try:
-            compiled = numba.njit(error_model="numpy")(function)  # as the compiled backend does
+            compiled = numba.njit(error_model="numpy", _nrt=False)(function)  # as the compiled backend does
             results = [(compiled(*args, *parameters), function(*map(np.float64, args), *parameters))
                        for args in arguments]
         except Exception as exc:  # numba's typing and lowering errors have no common public base

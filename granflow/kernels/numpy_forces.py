@@ -44,10 +44,11 @@ class ContactForces:
     """Evaluates accelerations (m/s²) for the integrator and keeps what the last evaluation saw.
 
     After each call: ``base_force`` (N, per grain, +z), ``base_velocity`` (m/s) and
-    ``base_position`` (m) at that time, ``dissipation_power`` (W, all contacts) and
-    ``elastic_energy`` (J), both per replica (shape (R,); grain i is in replica
-    ``replica_of[i]`` and only meets grains of its own replica), ``max_overlap_ratio`` (largest
-    δ / r) and ``worst`` (a description of the contact with that overlap, for error messages).
+    ``base_position`` (m) at that time; ``dissipation_power`` (W, all contacts),
+    ``elastic_energy`` (J) and ``base_force_total`` (N), each per replica (shape (R,); grain i
+    is in replica ``replica_of[i]`` and only meets grains of its own replica);
+    ``max_overlap_ratio`` (largest δ / r) and ``worst`` (a description of the contact with that
+    overlap, for error messages).
     """
 
     radius: np.ndarray
@@ -69,10 +70,12 @@ class ContactForces:
     base_position: float = 0.0
     dissipation_power: np.ndarray = None
     elastic_energy: np.ndarray = None
+    base_force_total: np.ndarray = None
     max_overlap_ratio: float = 0.0
     worst: str = ""
     inverse_mass: np.ndarray = attrs.field(init=False)
     _wall_reach2: np.ndarray = attrs.field(init=False)
+    _no_contact: np.ndarray = attrs.field(init=False)
     _pairs_seen: int = attrs.field(default=-1, init=False)
     _reach: np.ndarray = attrs.field(default=None, init=False)
     _reach2: np.ndarray = attrs.field(default=None, init=False)
@@ -83,13 +86,16 @@ class ContactForces:
         self.inverse_mass = 1.0 / self.mass
         reach = self.cell_radius - self.radius  # beyond ρ² = reach² a grain may touch the wall
         self._wall_reach2 = np.where(reach > 0.0, reach * reach, -1.0)
+        self._no_contact = np.zeros(self.replicas)
+        self._no_contact.flags.writeable = False
         if self.replica_of is None:
             self.replica_of = np.zeros(len(self.radius), dtype=np.intp)
 
     def __call__(self, x, v, t):
         n = len(self.radius)
         force = np.zeros((n, 3))
-        self.dissipation_power, self.elastic_energy = np.zeros(self.replicas), np.zeros(self.replicas)
+        # a shared zero until a contact adds to it (the sums are replaced, never updated in place)
+        self.dissipation_power = self.elastic_energy = self.base_force_total = self._no_contact
         self.max_overlap_ratio, self.worst = 0.0, ""
         self._grain_grain(x, v, force)
         if self.side_wall:
@@ -136,19 +142,23 @@ class ContactForces:
 
     def _side_wall(self, x, v, force):
         xy = x[:, :2]
-        near = np.flatnonzero(np.einsum("ij,ij->i", xy, xy) > self._wall_reach2)  # cheap test first
+        rho2 = np.einsum("ij,ij->i", xy, xy)
+        near = np.flatnonzero(rho2 > self._wall_reach2)  # a cheap test before the sqrt
         if near.size == 0:
             return
-        rho = np.sqrt(np.einsum("ij,ij->i", xy[near], xy[near]))
+        rho = np.sqrt(rho2[near])
         overlap = rho + self.radius[near] - self.cell_radius
         kept = overlap > 0.0
-        touching, rho, overlap = near[kept], rho[kept], overlap[kept]
-        if touching.size == 0:
+        if not kept.any():
             return
-        outward = x[touching, :2] / rho[:, None]
-        rate = np.einsum("ij,ij->i", v[touching, :2], outward)
+        touching, rho, overlap = near[kept], rho[kept], overlap[kept]
+        along_x, along_y = 3 * touching, 3 * touching + 1  # flat indices: 1-D indexing is the fast path
+        flat_x, flat_v, flat_force = x.reshape(-1), v.reshape(-1), force.reshape(-1)
+        o0, o1 = flat_x[along_x] / rho, flat_x[along_y] / rho
+        rate = flat_v[along_x] * o0 + flat_v[along_y] * o1
         magnitude, dissipation = self.grain_wall.force(overlap, rate)
-        force[touching, :2] -= magnitude[:, None] * outward
+        flat_force[along_x] -= magnitude * o0
+        flat_force[along_y] -= magnitude * o1
         self._account(touching, dissipation, self.grain_wall.energy(overlap), overlap / self.radius[touching],
                       lambda k: f"grain {touching[k]} and the side wall")
 
@@ -157,23 +167,21 @@ class ContactForces:
         touching = np.flatnonzero(overlap > 0.0)
         if touching.size == 0:
             return overlap
-        rate = self.base_velocity - v[touching, 2]
+        along_z = 3 * touching + 2
+        rate = self.base_velocity - v.reshape(-1)[along_z]
         magnitude, dissipation = self.grain_base.force(overlap[touching], rate)
         self.base_force[touching] = magnitude
-        force[touching, 2] += magnitude
+        self.base_force_total = np.bincount(self.replica_of[touching], magnitude, self.replicas)
+        force.reshape(-1)[along_z] += magnitude
         self._account(touching, dissipation, self.grain_base.energy(overlap[touching]),
                       overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base")
         return overlap
 
-    def base_force_per_replica(self):
-        """Σ of the base forces (N) on each replica's grains at the last evaluation, shape (R,)."""
-        return np.bincount(self.replica_of, self.base_force, self.replicas)
-
     def _account(self, grains, dissipation, energy, ratio, describe):
         """Add contacts' damping power (W) and elastic energy (J) to their grains' replicas."""
         replica = self.replica_of[grains]
-        self.dissipation_power += np.bincount(replica, dissipation, self.replicas)
-        self.elastic_energy += np.bincount(replica, energy, self.replicas)
+        self.dissipation_power = self.dissipation_power + np.bincount(replica, dissipation, self.replicas)
+        self.elastic_energy = self.elastic_energy + np.bincount(replica, energy, self.replicas)
         k = int(np.argmax(ratio))
         if ratio[k] > self.max_overlap_ratio:
             self.max_overlap_ratio = float(ratio[k])
@@ -245,8 +253,9 @@ class NumpyStepper:
                 for _ in range(chunk):
                     s.integrator.step(x, v, s.step_count * dt, dt, forces)
                     s.step_count += 1
-                    s.base_work += forces.base_force_per_replica() * forces.base_velocity * dt
-                    s.dissipated += forces.dissipation_power * dt
+                    if forces.dissipation_power is not forces._no_contact:  # else both add exact zeros
+                        s.base_work += forces.base_force_total * forces.base_velocity * dt
+                        s.dissipated += forces.dissipation_power * dt
                     if not forces.max_overlap_ratio <= bound:
                         s.fail_overlap(forces.max_overlap_ratio, forces.worst)
                 done += chunk
@@ -256,7 +265,7 @@ class NumpyStepper:
             s.state.t = s.step_count * dt
 
     _LAST_EVALUATION = ("base_force", "base_velocity", "base_position", "dissipation_power", "elastic_energy",
-                        "max_overlap_ratio", "worst")
+                        "base_force_total", "max_overlap_ratio", "worst")
 
     def checkpoint(self):
         """The pair list and the last force evaluation's results, for checkpoints."""

@@ -14,7 +14,7 @@ def test_bench_prints_a_row_per_size_and_replica_count(capsys):
     assert [(row[0], row[1], row[2]) for row in rows] == [("numba", "40", "1"), ("numba", "40", "2")]
     for row in rows:
         micros, rate, particle_rate = float(row[3]), float(row[4]), float(row[5])
-        assert micros > 0 and rate == pytest.approx(1e6 / micros, rel=1e-3, abs=1)
+        assert micros > 0 and rate == pytest.approx(1e6 / micros, rel=1e-3 + 5e-4 / micros)  # µs has 3 decimals
         assert particle_rate == pytest.approx(rate * 40 * int(row[2]), rel=1e-3)
 
 

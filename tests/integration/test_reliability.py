@@ -24,12 +24,14 @@ def run_cli(*argv):
                             stderr=subprocess.PIPE, text=True)
 
 
-def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
+@pytest.mark.parametrize("replicas", [1, 3])
+def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path, replicas):
     import xarray as xr
 
     whole, killed = tmp_path / "whole.nc", tmp_path / "killed.nc"
-    assert run_cli("-o", str(whole), *RUN).wait() == 0
-    process = run_cli("-o", str(killed), *RUN)
+    run = [*RUN, "--set", f"run.replicas={replicas}"]
+    assert run_cli("-o", str(whole), *run).wait() == 0
+    process = run_cli("-o", str(killed), *run)
     target = checkpoint.checkpoint_path(killed)
     deadline = time.time() + 120
     while not target.exists() and time.time() < deadline:  # settle checkpoints come first
@@ -44,7 +46,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
     assert still_running, "the run ended before it could be killed"
     with xr.open_dataset(killed) as partial:  # crash-safe: the file opens with every flushed frame
         assert partial.time.size >= 2 and "mean_heat_flux" not in partial
-    assert main(["run", PAPER, "-o", str(killed), *RUN, "--resume"]) == 0
+    assert main(["run", PAPER, "-o", str(killed), *run, "--resume"]) == 0
     with xr.open_dataset(whole) as a, xr.open_dataset(killed) as b:
         assert a.time.size == b.time.size
         for name in a.variables:
