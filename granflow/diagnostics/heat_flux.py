@@ -23,6 +23,12 @@ class HeatFlux(Diagnostic):
     decorrelate). The flux's standard error is that of the mean dissipation rate with the
     bounded term, √2 std(E)/(T A), added in quadrature.
 
+    This single-run error is conservative. Replicas (``run.replicas``) measure the true error
+    as their scatter: at 100 Hz, 12 replicas of 2 s scatter by 0.063 W m⁻² where each run's
+    estimate is 0.21, because the flux series is anticorrelated over 30–130 ms (the bed's energy
+    relaxes), beyond the block length at which the lag-1 test stops and beyond what one run's
+    blocks can resolve. ``combine`` reports both estimates for replicated runs.
+
     ``target_stderr`` (relative, optional) stops the run once the standard error has fallen
     below it, after at least ``min_cycles`` base periods; ``run.duration`` stays the ceiling.
     """

@@ -32,3 +32,20 @@ def test_flux_unchanged(load_paper, reference, tmp_path, change):
     print(f"{change}: {b:.4g} vs {a:.4g} W m-2 (combined stderr {spread:.2g})")
     assert ok
     assert abs(other["energy_balance_residual"]) < 0.01
+
+
+def test_stderr_is_conservative_against_the_scatter_of_replicas(load_paper, tmp_path):
+    """The single-run standard error of the heat flux (block averaging within the run) does not
+    understate the true error, measured as the scatter of 12 independent replicas (spread/√R).
+    With R = 12 the scatter estimate is within ×(0.59–1.41) of the true error 95% of the time
+    (χ², 11 degrees of freedom), so an estimator that is right or conservative gives a ratio
+    below 1.6. (At 100 Hz it is about 0.3: the flux series is anticorrelated over 30–130 ms,
+    beyond the block length at which the lag-1 test stops; see HeatFlux.)"""
+    replicas = 12
+    summary = Simulation(load_paper("run.settle=0.5", "run.duration=1.0", "output.interval=2e-3",
+                                    f"run.replicas={replicas}")).run(output=tmp_path / "replicas.nc")
+    within, between = summary["mean_heat_flux_stderr"], summary["mean_heat_flux_replica_stderr"]
+    print(f"q = {summary['mean_heat_flux']:.4g} W m-2: stderr {within:.3g} (block averaging), "
+          f"{between:.3g} (replica scatter), ratio {between / within:.2f}")
+    assert between / within < 1.6
+    assert max(abs(summary["energy_balance_residual_per_replica"])) < 0.01
