@@ -26,7 +26,6 @@ replicas in one state evolve exactly as R separate runs.
 """
 import math
 
-import numpy as np
 from numba import njit
 
 from granflow.kernels.numpy_forces import TOUCH_MARGIN

@@ -32,7 +32,7 @@ class PairLaw:
     def force(self, overlap, rate):
         """Normal force (N) and damping power (W, ≥ 0 on average) for contacts δ > 0."""
         force = self.law.normal_force(overlap, rate, *self.parameters)
-        elastic = self.law.normal_force(overlap, np.zeros_like(rate), *self.parameters)
+        elastic = self.law.normal_force(overlap, 0.0, *self.parameters)  # laws take scalars too (numba does)
         return force, (force - elastic) * rate
 
     def energy(self, overlap):
@@ -45,8 +45,9 @@ class ContactForces:
 
     After each call: ``base_force`` (N, per grain, +z), ``base_velocity`` (m/s) and
     ``base_position`` (m) at that time; ``dissipation_power`` (W, all contacts),
-    ``elastic_energy`` (J) and ``base_force_total`` (N), each per replica (shape (R,); grain i
-    is in replica ``replica_of[i]`` and only meets grains of its own replica);
+    ``base_force_total`` (N), each per replica (shape (R,); grain i is in replica
+    ``replica_of[i]`` and only meets grains of its own replica), and ``elastic_energy()`` (J,
+    per replica; computed on demand from the contacts kept, as frames need it, steps do not);
     ``max_overlap_ratio`` (largest δ / r) and ``worst`` (a description of the contact with that
     overlap, for error messages).
     """
@@ -69,7 +70,8 @@ class ContactForces:
     base_velocity: float = 0.0
     base_position: float = 0.0
     dissipation_power: np.ndarray = None
-    elastic_energy: np.ndarray = None
+    contacts: list = None
+    """The last evaluation's contacts, as (law, grains, overlaps) per pair type that had any."""
     base_force_total: np.ndarray = None
     max_overlap_ratio: float = 0.0
     worst: str = ""
@@ -95,7 +97,8 @@ class ContactForces:
         n = len(self.radius)
         force = np.zeros((n, 3))
         # a shared zero until a contact adds to it (the sums are replaced, never updated in place)
-        self.dissipation_power = self.elastic_energy = self.base_force_total = self._no_contact
+        self.dissipation_power = self.base_force_total = self._no_contact
+        self.contacts = []
         self.max_overlap_ratio, self.worst = 0.0, ""
         self._grain_grain(x, v, force)
         if self.side_wall:
@@ -137,7 +140,7 @@ class ContactForces:
         plus = np.bincount((3 * i[:, None] + _XYZ).ravel(), pair_force, size)
         minus = np.bincount((3 * j[:, None] + _XYZ).ravel(), pair_force, size)
         force += (plus - minus).reshape(-1, 3)
-        self._account(i, dissipation, self.grain_grain.energy(overlap), overlap / np.minimum(self.radius[i], self.radius[j]),
+        self._account(self.grain_grain, i, dissipation, overlap, overlap / np.minimum(self.radius[i], self.radius[j]),
                       lambda k: f"grains {i[k]} and {j[k]}")
 
     def _side_wall(self, x, v, force):
@@ -159,7 +162,7 @@ class ContactForces:
         magnitude, dissipation = self.grain_wall.force(overlap, rate)
         flat_force[along_x] -= magnitude * o0
         flat_force[along_y] -= magnitude * o1
-        self._account(touching, dissipation, self.grain_wall.energy(overlap), overlap / self.radius[touching],
+        self._account(self.grain_wall, touching, dissipation, overlap, overlap / self.radius[touching],
                       lambda k: f"grain {touching[k]} and the side wall")
 
     def _base(self, x, v, force):
@@ -173,15 +176,22 @@ class ContactForces:
         self.base_force[touching] = magnitude
         self.base_force_total = np.bincount(self.replica_of[touching], magnitude, self.replicas)
         force.reshape(-1)[along_z] += magnitude
-        self._account(touching, dissipation, self.grain_base.energy(overlap[touching]),
+        self._account(self.grain_base, touching, dissipation, overlap[touching],
                       overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base")
         return overlap
 
-    def _account(self, grains, dissipation, energy, ratio, describe):
-        """Add contacts' damping power (W) and elastic energy (J) to their grains' replicas."""
-        replica = self.replica_of[grains]
-        self.dissipation_power = self.dissipation_power + np.bincount(replica, dissipation, self.replicas)
-        self.elastic_energy = self.elastic_energy + np.bincount(replica, energy, self.replicas)
+    def elastic_energy(self):
+        """Elastic energy (J) stored in the last evaluation's contacts, per replica."""
+        energy = np.zeros(self.replicas)
+        for law, grains, overlap in self.contacts:
+            energy = energy + np.bincount(self.replica_of[grains], law.energy(overlap), self.replicas)
+        return energy
+
+    def _account(self, law, grains, dissipation, overlap, ratio, describe):
+        """Add contacts' damping power (W) to their grains' replicas and keep their overlaps (m)."""
+        self.dissipation_power = self.dissipation_power + np.bincount(self.replica_of[grains], dissipation,
+                                                                      self.replicas)
+        self.contacts.append((law, grains, overlap))
         k = int(np.argmax(ratio))
         if ratio[k] > self.max_overlap_ratio:
             self.max_overlap_ratio = float(ratio[k])
@@ -226,7 +236,7 @@ class NumpyStepper:
     @property
     def elastic_energy(self):
         """Elastic energy (J) per replica at the last force evaluation, shape (R,)."""
-        return self.forces.elastic_energy.copy()
+        return self.forces.elastic_energy()
 
     @property
     def base_position(self):
@@ -264,7 +274,7 @@ class NumpyStepper:
             forces.log = None
             s.state.t = s.step_count * dt
 
-    _LAST_EVALUATION = ("base_force", "base_velocity", "base_position", "dissipation_power", "elastic_energy",
+    _LAST_EVALUATION = ("base_force", "base_velocity", "base_position", "dissipation_power", "contacts",
                         "base_force_total", "max_overlap_ratio", "worst")
 
     def checkpoint(self):
