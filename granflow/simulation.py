@@ -72,11 +72,12 @@ class Simulation:
     ``NumbaStepper`` fuses the same steps, in the same order, into one kernel call per chunk of steps)::
 
         integrator.step(x, v, t, dt, forces)      # forces(x, v, t): neighbour list (rebuilt when a
-                                                  #   grain moved > skin/2), grain–grain, side-wall and
-                                                  #   base contacts, gravity -> accelerations
+                                                  #   grain moved > (skin/2)/√3 along an axis),
+                                                  #   grain–grain, side-wall and base contacts,
+                                                  #   gravity -> accelerations
         t = step * dt
         base_work  += Σ_i F_base,i · u_b(t) · dt  # exact work of the base, from the same forces
-        dissipated += P_damping(t) · dt
+        dissipated += P_damping(t) · dt           #   (both per replica)
         guard: largest overlap / radius <= run.max_overlap, else stop with NumericalError
 
     and around it (``run``)::
