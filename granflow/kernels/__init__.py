@@ -26,13 +26,27 @@ def make_stepper(simulation):
 
 
 def _compiled_stepper(simulation):
-    from numba.core.errors import NumbaError
-
-    from granflow.kernels.numba_backend import NumbaStepper, load_kernels
+    """The compiled stepper: the ahead-of-time module when one was built for these laws (no
+    numba import), else numba's JIT kernel, from which the ahead-of-time module is then built."""
+    from granflow.kernels import ahead_of_time
+    from granflow.kernels.numba_backend import NumbaStepper, integrator_key, kernel_source, load_kernels
 
     laws = [simulation.config.contacts[pair].law for pair in ("grain_grain", "grain_wall", "grain_base")]
+    source, digest = kernel_source([type(law) for law in laws])
+    key = integrator_key(simulation.integrator)
+    compiled = ahead_of_time.load(digest, key)
+    if compiled is not None:
+        stepper = NumbaStepper(simulation, compiled)
+        try:
+            stepper.warm_up()
+            return "numba", stepper
+        except TypeError:  # argument types the module was not built for: use the JIT kernel
+            pass
+    from numba.core.errors import NumbaError
+
     try:
-        stepper = NumbaStepper(simulation, load_kernels([type(law) for law in laws]))
+        kernels = load_kernels(source, digest)
+        stepper = NumbaStepper(simulation, kernels)
         stepper.warm_up()
     except NumbaError as exc:
         names = ", ".join(sorted({law.name for law in laws}))
@@ -42,4 +56,6 @@ def _compiled_stepper(simulation):
         from granflow.kernels.numpy_forces import NumpyStepper
 
         return "numpy", NumpyStepper(simulation)
+    if compiled is None:
+        ahead_of_time.build_once(kernels, digest, key)
     return "numba", stepper

@@ -3,8 +3,9 @@
 ``granflow.kernels.numba_backend`` writes this text, after a header that binds the three pair
 types' contact-law functions, into one generated module per combination of laws, and imports
 it. Numba caches each generated module's compiled code on disk (``cache=True``), so a second
-run with the same laws pays no compilation. The header defines, for each pair type PT in
-GG (grain–grain), GW (grain–wall), GB (grain–base)::
+run with the same laws pays no compilation. The header defines ``TOUCH_MARGIN`` (from
+``granflow.kernels.numpy_forces``) and, for each pair type PT in GG (grain–grain), GW
+(grain–wall), GB (grain–base)::
 
     PT_FORCE(overlap, rate, parameters) -> force (N)        # the law's normal_force, clipped
     PT_ENERGY(overlap, parameters) -> energy (J)            # the law's elastic_energy
@@ -28,7 +29,6 @@ import math
 
 from numba import njit
 
-from granflow.kernels.numpy_forces import TOUCH_MARGIN
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``out``: largest overlap / radius, its contact's kind (0 pair, 1 wall, 2 base, −1
 none) and the grains a, b (−1: none) of that contact."""

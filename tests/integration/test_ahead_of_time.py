@@ -1,0 +1,60 @@
+"""The ahead-of-time kernel: built from the JIT kernel, the same results bit for bit, loaded
+without importing numba; a failed build warns once and leaves the JIT kernel running."""
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+from granflow.kernels import ahead_of_time
+from granflow.kernels.numba_backend import integrator_key, kernel_source, load_kernels
+from granflow.simulation import Simulation
+from tests.integration.test_backends import advance, bed_on_the_base
+
+pytest.importorskip("numba")
+
+
+def kernel_keys(simulation):
+    laws = [type(simulation.config.contacts[pair].law) for pair in ("grain_grain", "grain_wall", "grain_base")]
+    source, digest = kernel_source(laws)
+    return source, digest, integrator_key(simulation.integrator)
+
+
+@pytest.mark.parametrize("integrator", ["velocity_verlet", "gear"])
+def test_ahead_of_time_kernel_equals_the_jit_kernel(load_paper, integrator):
+    runs = []
+    for build in ("ahead_of_time", "jit"):
+        simulation = bed_on_the_base(load_paper, "numba", "kuwabara_kono", integrator)
+        source, digest, key = kernel_keys(simulation)
+        compiled = ahead_of_time.load(digest, key)
+        assert compiled is not None, "the first run with these laws builds the ahead-of-time module"
+        simulation.stepper.kernels = compiled if build == "ahead_of_time" else load_kernels(source, digest)
+        runs.append(advance(simulation, 10_000))
+    aot, jit = runs
+    assert aot.stepper.kernels.__name__.startswith("granflow_aot_")
+    assert np.array_equal(aot.state.position, jit.state.position)
+    assert np.array_equal(aot.state.velocity, jit.state.velocity)
+    assert np.array_equal(aot.base_work, jit.base_work) and aot.dissipated.sum() > 0
+
+
+def test_runs_load_it_without_numba(paper_config_path):
+    from granflow.config import load_config
+
+    Simulation(load_config(paper_config_path, ["run.backend=numba"]))  # builds it if no test did yet
+    code = ("import sys; from granflow.config import load_config; from granflow.simulation import Simulation; "
+            f"s = Simulation(load_config({str(paper_config_path)!r}, ['run.backend=numba'])); "
+            "print(s.backend, s.stepper.kernels.__name__.split('_')[1], 'numba' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["numba", "aot", "False"]
+
+
+def test_a_failed_build_warns_once(monkeypatch, tmp_path):
+    monkeypatch.setenv("GRANFLOW_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(ahead_of_time, "build", lambda kernels, digest, key: "CompileError: no C compiler")
+    with pytest.warns(UserWarning, match="could not build the ahead-of-time kernel .CompileError: no C compiler"):
+        ahead_of_time.build_once(None, "0123456789abcdef", "verlet")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ahead_of_time.build_once(None, "0123456789abcdef", "verlet")  # the marker stops a retry
+    assert list(tmp_path.glob("kernels/*.failed"))
