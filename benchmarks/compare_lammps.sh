@@ -2,7 +2,8 @@
 # Whole-process wall time of a 2-second (simulated) run of the 100 Hz, 40-grain bed: granflow
 # against LAMMPS (benchmarks/lammps), same dt (4.22e-7 s), sparse output, one core each.
 # usage: benchmarks/compare_lammps.sh [path/to/lmp]   (LAMMPS: python -m venv /tmp/lmpenv &&
-#        /tmp/lmpenv/bin/pip install 'lammps[mpi]'); REPS=3 repetitions, the median is shown.
+#        /tmp/lmpenv/bin/pip install 'lammps[mpi]'); REPS=3 alternating repetitions; every time, the
+#        medians and the best (noise on a shared VM only adds time) and their ratios are printed.
 set -euo pipefail
 LMP=${1:-/tmp/lmpenv/bin/lmp}
 REPS=${REPS:-3}
@@ -22,4 +23,9 @@ for ((i = 1; i <= REPS; i++)); do
         -var warm 0 -var steps 4739337 -var thermo 500000)")
 done
 gm=$(printf '%s\n' "${g[@]}" | median); lm=$(printf '%s\n' "${l[@]}" | median)
-printf 'granflow %.2f s   LAMMPS %.2f s   LAMMPS/granflow %.2f\n' "$gm" "$lm" "$(awk -v a="$lm" -v b="$gm" 'BEGIN {print a/b}')"
+gb=$(printf '%s\n' "${g[@]}" | sort -g | head -1); lb=$(printf '%s\n' "${l[@]}" | sort -g | head -1)
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN {print a/b}'; }
+echo "granflow runs (s): ${g[*]}"
+echo "LAMMPS runs (s):   ${l[*]}"
+printf 'median: granflow %.2f s   LAMMPS %.2f s   LAMMPS/granflow %.2f\n' "$gm" "$lm" "$(ratio "$lm" "$gm")"
+printf 'best:   granflow %.2f s   LAMMPS %.2f s   LAMMPS/granflow %.2f\n' "$gb" "$lb" "$(ratio "$lb" "$gb")"

@@ -22,7 +22,7 @@ class RunSection:
                           doc="step loop: numba (compiled), numpy (reference), auto (numba if installed)")
     max_overlap: float = number(0.05, doc="largest allowed overlap as a share of the grain radius",
                                 minimum=0, maximum=1, exclusive_minimum=True)
-    skin: float = number(0.2, doc="neighbour-list skin as a share of the grain radius",
+    skin: float = number(0.1, doc="neighbour-list skin as a share of the grain radius",
                          minimum=0, exclusive_minimum=True)
     replicas: int = number(1, doc="independent beds advanced together in one state (replica r: seed + r)",
                            integer=True, minimum=1)

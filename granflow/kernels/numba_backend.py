@@ -19,7 +19,7 @@ from granflow.integrate.verlet import VelocityVerlet
 from granflow.kernels.numpy_forces import TOUCH_MARGIN
 from granflow.timestep import step_end_times
 
-CHUNK_STEPS = 1 << 16
+CHUNK_STEPS = 1 << 13
 """Steps per kernel call (base motion is tabulated per chunk)."""
 PAIR_TYPES = (("GG", "grain_grain"), ("GW", "grain_wall"), ("GB", "grain_base"))
 TEMPLATE = Path(__file__).with_name("numba_template.py")
