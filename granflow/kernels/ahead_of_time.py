@@ -53,10 +53,20 @@ def load(kernel_digest, integrator):
     return module
 
 
+def build_failure(kernel_digest, integrator):
+    """Why this module's build failed on this machine, or None if it did not fail."""
+    marker = _failure_marker(kernel_digest, integrator)
+    return marker.read_text(encoding="utf-8").strip() if marker.exists() else None
+
+
+def _failure_marker(kernel_digest, integrator):
+    return cache_dir("kernels") / f"{module_name(kernel_digest, integrator)}.failed"
+
+
 def build_once(kernels, kernel_digest, integrator):
     """``build``, unless a build of this module already failed on this machine (the reason is
     kept in ``NAME.failed``; delete it to retry). A failure draws one warning."""
-    marker = cache_dir("kernels") / f"{module_name(kernel_digest, integrator)}.failed"
+    marker = _failure_marker(kernel_digest, integrator)
     if marker.exists():
         return
     problem = build(kernels, kernel_digest, integrator)
@@ -70,32 +80,37 @@ def build(kernels, kernel_digest, integrator):
     """Build the ahead-of-time module from the JIT ``kernels`` module, whose ``ENTRY_POINTS``
     have been compiled (their first signatures are exported). Returns the error message when
     the build fails, else None."""
-    import llvmlite.binding as llvm
-
-    with warnings.catch_warnings():  # pycc is "pending deprecation" (numba 0.57): see the module docstring
-        warnings.simplefilter("ignore")
-        from numba.pycc import CC
-
     name = module_name(kernel_digest, integrator)
     target = cache_dir("kernels")
     with tempfile.TemporaryDirectory(dir=target) as scratch:
-        compiler = CC(name)
-        compiler.output_dir = scratch
-        compiler.target_cpu = llvm.get_host_cpu_name()
-        compiler.use_nrt = False  # as the JIT kernel (_nrt=False): it allocates nothing
-        for entry in ENTRY_POINTS[integrator]:
-            dispatcher = getattr(kernels, entry)
-            signature = dispatcher.signatures[0]
-            compiler.export(entry, dispatcher.overloads[signature].signature)(dispatcher.py_func)
         try:
-            compiler.compile()
-        except Exception as exc:  # distutils/compiler failures have no common base
-            return f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc).strip() else ''}"
+            _compile(kernels, integrator, name, scratch)
+        except Exception as exc:  # no compiler, pycc gone, a linker error: they share no base class
+            message = str(exc).strip()
+            return f"{type(exc).__name__}: {message.splitlines()[0] if message else ''}"
         built = [entry for entry in os.listdir(scratch) if entry.startswith(name)]
         if not built:
             return "pycc produced no module"
         os.replace(os.path.join(scratch, built[0]), target / built[0])  # atomic for concurrent runs
     return None
+
+
+def _compile(kernels, integrator, name, directory):
+    """Compile the integrator's entry points of ``kernels`` into extension module ``name``."""
+    import llvmlite.binding as llvm
+
+    with warnings.catch_warnings():  # pycc is "pending deprecation" (numba 0.57): see the module docstring
+        warnings.simplefilter("ignore")
+        from numba.pycc import CC
+    compiler = CC(name)
+    compiler.output_dir = directory
+    compiler.target_cpu = llvm.get_host_cpu_name()
+    compiler.use_nrt = False  # as the JIT kernel (_nrt=False): it allocates nothing
+    for entry in ENTRY_POINTS[integrator]:
+        dispatcher = getattr(kernels, entry)
+        signature = dispatcher.signatures[0]
+        compiler.export(entry, dispatcher.overloads[signature].signature)(dispatcher.py_func)
+    compiler.compile()
 
 
 def _numba_version():

@@ -18,7 +18,11 @@ pytest.importorskip("numba")
 def kernel_keys(simulation):
     laws = [type(simulation.config.contacts[pair].law) for pair in ("grain_grain", "grain_wall", "grain_base")]
     source, digest = kernel_source(laws)
-    return source, digest, integrator_key(simulation.integrator)
+    key = integrator_key(simulation.integrator)
+    reason = ahead_of_time.build_failure(digest, key)
+    if reason is not None:  # e.g. no C compiler on this machine: runs use the JIT kernel
+        pytest.skip(f"the ahead-of-time kernel cannot be built here: {reason}")
+    return source, digest, key
 
 
 @pytest.mark.parametrize("integrator", ["velocity_verlet", "gear"])
@@ -41,7 +45,7 @@ def test_ahead_of_time_kernel_equals_the_jit_kernel(load_paper, integrator):
 def test_runs_load_it_without_numba(paper_config_path):
     from granflow.config import load_config
 
-    Simulation(load_config(paper_config_path, ["run.backend=numba"]))  # builds it if no test did yet
+    kernel_keys(Simulation(load_config(paper_config_path, ["run.backend=numba"])))  # built, or skip
     code = ("import sys; from granflow.config import load_config; from granflow.simulation import Simulation; "
             f"s = Simulation(load_config({str(paper_config_path)!r}, ['run.backend=numba'])); "
             "print(s.backend, s.stepper.kernels.__name__.split('_')[1], 'numba' in sys.modules)")
