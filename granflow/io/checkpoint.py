@@ -1,7 +1,7 @@
 """Checkpoints: the complete state of a run, written atomically beside its output file.
 
 A checkpoint is one pickle file ``OUTPUT.checkpoint`` holding the resolved config, the time step
-count, positions and velocities, the integrator's history, the RNG state, the stepper's pair
+count, positions and velocities, the integrator's history, the stepper's pair
 list, every accumulator (base work, dissipation, the episode log) and every diagnostic's state.
 It is written to a temporary file, flushed to disk and renamed over the previous one, so a crash
 while writing leaves the previous checkpoint intact.
@@ -12,7 +12,8 @@ from pathlib import Path
 
 from granflow.errors import InputError
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+"""2: per-replica accumulators and the compiled stepper's per-replica sums (no RNG state)."""
 
 
 def checkpoint_path(output):
