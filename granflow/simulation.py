@@ -259,19 +259,17 @@ class Simulation:
         self.advance(steps)
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
-        energy, episodes, s = sum(self.energies()), self.base_log.drain(), self.state
+        end, s = self.step_count * self.dt, self.state
+        work, dissipated = self.base_work - work, self.dissipated - dissipated
+        energy, episodes = sum(self.energies()), self.base_log.drain()
         replica_of_episode = self.replica_of[episodes["grain"]]
         records = []
-        for replica in self.replica_list:
-            chosen = replica_of_episode == replica.index
-            own = {name: values[chosen] for name, values in episodes.items()}
-            own["grain"] = own["grain"] - replica.grains.start
-            g = replica.grains
-            state = ParticleState(s.position[g], s.velocity[g], s.radius[g], s.mass[g], self.step_count * self.dt)
-            records.append(IntervalRecord(start, self.step_count * self.dt, float(self.base_work[replica.index]
-                                          - work[replica.index]), float(self.dissipated[replica.index]
-                                          - dissipated[replica.index]), float(energy[replica.index]), steps, own,
-                                          state))
+        for r, grains in ((replica.index, replica.grains) for replica in self.replica_list):
+            own = {name: values[replica_of_episode == r] for name, values in episodes.items()}
+            own["grain"] = own["grain"] - grains.start
+            state = ParticleState(s.position[grains], s.velocity[grains], s.radius[grains], s.mass[grains], end)
+            records.append(IntervalRecord(start, end, float(work[r]), float(dissipated[r]), float(energy[r]), steps,
+                                          own, state))
         return records
 
     def start_integrator(self):

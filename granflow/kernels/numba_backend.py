@@ -98,8 +98,9 @@ class NumbaStepper:
         self.kernels = kernels
         config, n, replicas = s.config, s.state.count, s.replicas
         self.laws = [np.array(config.contacts[pair].law.parameters()) for _, pair in PAIR_TYPES]
-        self.cutoff = 2.0 * config.grains.radius + config.run.skin * config.grains.radius
-        self.axis_limit2 = s.forces.neighbours.axis_limit2
+        neighbours = s.forces.neighbours  # the same pair-list rule as the numpy backend
+        self.cutoff = neighbours.reach + neighbours.skin
+        self.axis_limit2 = neighbours.axis_limit2
         capacity = pair_capacity(n, config.grains.radius, self.cutoff, config.run.max_overlap)
         self.first = np.empty(capacity, dtype=np.int64)
         self.second = np.empty(capacity, dtype=np.int64)
@@ -112,9 +113,6 @@ class NumbaStepper:
         self.out = np.zeros(4)
         self.per_replica = np.zeros((replicas, 3))
         self.replica = s.replica_of.astype(np.int64)
-        reach = config.cell.radius - s.state.radius
-        self.wall_reach2 = (np.where(reach > 0.0, reach * reach, -1.0) if config.cell.side_wall
-                            else np.full(n, np.inf))
         plus_minus = (np.zeros(3 * n), np.zeros(3 * n), np.empty(n, dtype=np.bool_))  # zero between calls
         self.verlet_scratch = (np.empty(3 * n), *plus_minus)
         self.gear_scratch = (np.empty(3 * n), np.empty(3 * n), *plus_minus)
@@ -140,7 +138,7 @@ class NumbaStepper:
         if not self.kernels.evaluate(
                 t, s.dt, _flat(np.ascontiguousarray(x, dtype=float)), _flat(np.ascontiguousarray(v, dtype=float)),
                 a, float(z_b), float(u_b), s.state.radius, self.replica, s.forces.inverse_mass, cfg.run.gravity,
-                self.wall_reach2, cfg.cell.radius, cfg.cell.base, *self.laws, self.reference, self.axis_limit2,
+                s.forces.wall_reach2, cfg.cell.radius, cfg.cell.base, *self.laws, self.reference, self.axis_limit2,
                 self.cutoff, self.first, self.second, self.counts, self.cells, self.out, self.per_replica,
                 scratch_log, self.verlet_scratch[1:]):
             s.fail(f"{-self.counts[0]} candidate pairs exceed the geometric bound {len(self.first)}")
@@ -187,7 +185,7 @@ class NumbaStepper:
         s = self.simulation
         st, cfg = s.state, s.config
         log = s.base_log
-        common = (st.radius, self.replica, s.forces.inverse_mass, cfg.run.gravity, self.wall_reach2, cfg.cell.radius,
+        common = (st.radius, self.replica, s.forces.inverse_mass, cfg.run.gravity, s.forces.wall_reach2, cfg.cell.radius,
                   cfg.cell.base, *self.laws, self.reference, self.axis_limit2, self.cutoff, self.first, self.second,
                   self.counts, self.cells, cfg.run.max_overlap, self.sums, self.out, self.per_replica,
                   (log.touching, log.open, log.grain, log.table, log.count))

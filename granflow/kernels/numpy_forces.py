@@ -76,7 +76,9 @@ class ContactForces:
     max_overlap_ratio: float = 0.0
     worst: str = ""
     inverse_mass: np.ndarray = attrs.field(init=False)
-    _wall_reach2: np.ndarray = attrs.field(init=False)
+    wall_reach2: np.ndarray = attrs.field(init=False)
+    """Per grain, the squared distance from the axis (m²) beyond which it may touch the side
+    wall: (R − r)², −1 when it always may, +inf without a wall (shared with the compiled kernel)."""
     _no_contact: np.ndarray = attrs.field(init=False)
     _pairs_seen: int = attrs.field(default=-1, init=False)
     _reach: np.ndarray = attrs.field(default=None, init=False)
@@ -87,7 +89,8 @@ class ContactForces:
     def __attrs_post_init__(self):
         self.inverse_mass = 1.0 / self.mass
         reach = self.cell_radius - self.radius  # beyond ρ² = reach² a grain may touch the wall
-        self._wall_reach2 = np.where(reach > 0.0, reach * reach, -1.0)
+        self.wall_reach2 = (np.where(reach > 0.0, reach * reach, -1.0) if self.side_wall
+                            else np.full(len(self.radius), np.inf))
         self._no_contact = np.zeros(self.replicas)
         self._no_contact.flags.writeable = False
         if self.replica_of is None:
@@ -146,7 +149,7 @@ class ContactForces:
     def _side_wall(self, x, v, force):
         xy = x[:, :2]
         rho2 = np.einsum("ij,ij->i", xy, xy)
-        near = np.flatnonzero(rho2 > self._wall_reach2)  # a cheap test before the sqrt
+        near = np.flatnonzero(rho2 > self.wall_reach2)  # a cheap test before the sqrt
         if near.size == 0:
             return
         rho = np.sqrt(rho2[near])
@@ -230,8 +233,7 @@ class NumpyStepper:
     def __init__(self, simulation):
         self.simulation = simulation
         self.forces = simulation.forces
-        self.accelerations = simulation.forces
-        """Accelerations (m/s²) at (x, v, t) without logging episodes (the integrators' start)."""
+        self.accelerations = simulation.forces  # (x, v, t) -> m/s², no episodes logged: the integrators' start
 
     @property
     def elastic_energy(self):
