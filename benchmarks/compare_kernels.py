@@ -6,8 +6,9 @@ OLD_KERNEL.py is a generated kernel module (``~/.cache/granflow/kernels/granflow
 of another version of granflow, e.g. one made by running that version from a ``git worktree``
 with ``GRANFLOW_CACHE_DIR`` pointing elsewhere. Both kernels advance one Simulation's records in
 turn (the kernels read record fields by name, so an older kernel takes the newer records), so a
-machine's speed changes between processes do not enter the ratio. Prints the median and best µs
-per step of each and the median of the per-block ratios new/old.
+machine's speed changes between processes do not enter the ratio; the time is the process's CPU
+time, so that other processes on a shared machine do not enter it either. Prints the median and
+best µs per step of each and the median of the per-block ratios new/old.
 """
 import argparse
 import importlib.util
@@ -39,10 +40,10 @@ def block(simulation, kernels, steps):
     times = step_end_times(s.step_count, steps, s.dt)
     z, u, _ = s.driver.motion(times)
     motion = BaseMotion(times, np.ascontiguousarray(z), np.ascontiguousarray(u))
-    start = time.perf_counter()
+    start = time.process_time()
     done = kernels.run_verlet(steps, motion, stepper.grains, s.integrator.kernel_state().reshape(-1), stepper.laws,
                               stepper.constants, stepper.pairs, stepper.totals, s.base_log.buffers, stepper.scratch)
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     s.step_count += done
     if s.base_log.nearly_full():
         s.base_log.spill()

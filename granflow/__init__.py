@@ -8,12 +8,15 @@ from granflow._version import __version__
 from granflow.hookspecs import hookimpl
 
 
-def impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None, **parameters):
+def impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None, effective_radius=None,
+           **parameters):
     """Integrate one collision; see ``granflow.contact.impact.impact`` (head-on) and
     ``granflow.contact.oblique_impact.oblique_impact`` (oblique or with sub-models).
 
     ``law`` is a ContactLaw instance, or a registered name/class with its ``parameters`` given
     as keywords (``impact(law="hertz", velocity=0.54, effective_mass=6.74e-6, stiffness=1.47e7)``).
+    ``effective_radius`` R_eff (m) is for a law written per unit size (one that declares it,
+    e.g. ``hertz_material``); the others ignore it.
     The keywords of an oblique impact (``granflow.contact.impact.OBLIQUE_KEYWORDS``:
     ``tangential_velocity`` (m/s), ``angular_velocity`` (rad/s), ``tangential``, ``rolling``
     (sub-model instances or YAML mappings), ``radius``, ``inertia_factor``, ``pair``,
@@ -26,17 +29,21 @@ def impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None,
     oblique = {name: parameters.pop(name) for name in OBLIQUE_KEYWORDS if name in parameters}
     law = _law_instance(law, parameters)
     if not oblique:
-        return _impact(law, velocity, effective_mass, integrator=integrator, dt=dt)
+        return _impact(law, velocity, effective_mass, integrator=integrator, dt=dt, effective_radius=effective_radius)
     from granflow.contact.oblique_impact import oblique_impact
 
-    return oblique_impact(law, velocity, effective_mass, integrator=integrator, dt=dt, **oblique)
+    return oblique_impact(law, velocity, effective_mass, integrator=integrator, dt=dt,
+                          effective_radius=effective_radius, **oblique)
 
 
-def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_verlet", **parameters):
-    """The damping giving ``restitution`` at ``velocity``; see ``granflow.contact.calibration``."""
+def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_verlet", effective_radius=None,
+              **parameters):
+    """The damping giving ``restitution`` at ``velocity`` (m/s) for ``effective_mass`` (kg) and,
+    for a law that declares it, ``effective_radius`` (m); see ``granflow.contact.calibration``."""
     from granflow.contact.calibration import calibrate as _calibrate
 
-    return _calibrate(law, restitution, velocity, effective_mass, integrator=integrator, **parameters)
+    return _calibrate(law, restitution, velocity, effective_mass, integrator=integrator,
+                      effective_radius=effective_radius, **parameters)
 
 
 def load_config(path, overrides=(), registry=None):

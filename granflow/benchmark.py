@@ -1,7 +1,10 @@
 """Step-cost measurement of the paper's bed and of wider beds (used by ``granflow bench``).
 
-Wider beds keep the paper's areal loading: the cell radius grows as √(N/40). Every figure is the
-median of several repeats of a timed block of steps, after a warm-up block.
+Wider beds keep the paper's areal loading: the cell radius grows as √(N/40). A bidisperse bed
+(``radius_ratio``) of the same count mixes the config's grains with grains ``radius_ratio`` times
+larger (same density), in equal volumes, in a cell widened to the same solid volume per base
+area. Every figure is the median of several repeats of a timed block of steps, after a warm-up
+block.
 """
 import math
 import statistics
@@ -13,12 +16,21 @@ from granflow.simulation import Simulation
 PAPER_GRAINS = 40
 
 
-def bed_simulation(config_path, grains, overrides=()):
-    """A Simulation of the config with ``grains`` grains in a cell widened to the same loading."""
+def bed_simulation(config_path, grains, overrides=(), radius_ratio=None):
+    """A Simulation of the (one-species) config with ``grains`` grains in a cell widened to the
+    same loading; bidisperse with ``radius_ratio`` (module docstring)."""
     config = load_config(config_path, overrides)
-    radius = config.cell.radius * math.sqrt(grains / PAPER_GRAINS)
-    config = load_config(config_path, [*overrides, f"grains.count={grains}", f"cell.radius={radius!r}"])
-    return Simulation(config)
+    if radius_ratio is None:
+        radius = config.cell.radius * math.sqrt(grains / PAPER_GRAINS)
+        return Simulation(load_config(config_path, [*overrides, f"grains.count={grains}", f"cell.radius={radius!r}"]))
+    small = config.grains.species[0]
+    large = round(grains / (1.0 + radius_ratio**3))  # equal volumes of the two species
+    volume = (grains - large) + large * radius_ratio**3  # in small-grain volumes
+    radius = config.cell.radius * math.sqrt(volume / PAPER_GRAINS)
+    species = (f"[{{name: small, count: {grains - large}, radius: {small.radius!r}, mass: {small.mass!r}}}, "
+               f"{{name: large, count: {large}, radius: {small.radius * radius_ratio!r}, "
+               f"mass: {small.mass * radius_ratio**3!r}}}]")
+    return Simulation(load_config(config_path, [*overrides, f"grains={species}", f"cell.radius={radius!r}"]))
 
 
 def step_cost(simulation, steps, repeats, started=False):
@@ -35,14 +47,16 @@ def step_cost(simulation, steps, repeats, started=False):
     return statistics.median(times)
 
 
-def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, backend="numba", replicas=1):
+def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, backend="numba", replicas=1,
+                radius_ratio=None):
     """Rows of (grains per replica, replicas, µs per step, steps per s, particle-steps per s);
     about ``budget`` s each. The beds are first settled onto the base (0.05 s) so the contacts
-    are those of a running bed. With ``replicas`` > 1 each step advances that many beds."""
+    are those of a running bed. With ``replicas`` > 1 each step advances that many beds; with
+    ``radius_ratio`` the beds are bidisperse (``bed_simulation``)."""
     rows = []
     for grains in sizes:
         simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}",
-                                                          f"run.replicas={replicas}"])
+                                                          f"run.replicas={replicas}"], radius_ratio)
         step_cost(simulation, 20, 1)  # the first steps pay one-off costs (imports, the first pair build)
         settle = step_cost(simulation, 20, 1, started=True)
         simulation.advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))

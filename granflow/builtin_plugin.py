@@ -5,8 +5,9 @@ from granflow.hookspecs import hookimpl
 @hookimpl
 def granflow_contact_laws():
     from granflow.contact import BUILTIN_CONTACT_LAWS
+    from granflow.contact.material import MATERIAL_CONTACT_LAWS
 
-    return BUILTIN_CONTACT_LAWS
+    return (*BUILTIN_CONTACT_LAWS, *MATERIAL_CONTACT_LAWS)
 
 
 @hookimpl

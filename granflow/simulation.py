@@ -7,7 +7,7 @@ import numpy as np
 
 from granflow.energy_balance import balance_variables, dissipation_variables, warn_if_unbalanced
 from granflow.errors import ConfigError, InputError, NumericalError
-from granflow.geometry import NeighbourList, insert_grains
+from granflow.geometry import NeighbourList, initial_bed
 from granflow.io.checkpoint import first_difference, remove_checkpoint, resume_state, write_checkpoint
 from granflow.kernels import make_stepper
 from granflow.kernels.base_contacts import BaseContactLog
@@ -110,20 +110,22 @@ class Simulation:
                              for r in range(self.replicas)]
         self.diagnostics = [[attrs.evolve(d) for d in config.diagnostics] for _ in self.replica_list]
         self.replica_of = np.repeat(np.arange(self.replicas), grains.count)
-        beds = [self._insert(replica.seed) for replica in self.replica_list]
-        total = grains.count * self.replicas
-        inertia = np.full(total, grains.inertia_factor * grains.mass * grains.radius**2) if config.rotating else None
-        self.state = ParticleState(np.concatenate([x for x, _ in beds]), np.concatenate([v for _, v in beds]),
-                                   np.full(total, grains.radius), np.full(total, grains.mass), inertia=inertia)
+        beds = [initial_bed(config, self.driver.stroke, replica.seed) for replica in self.replica_list]
+        radius, mass = (np.concatenate([bed[k] for bed in beds]) for k in (2, 3))
+        factor = np.tile(grains.per_grain("inertia_factor"), self.replicas)
+        inertia = factor * mass * radius**2 if config.rotating else None
+        self.state = ParticleState(np.concatenate([bed[0] for bed in beds]), np.concatenate([bed[1] for bed in beds]),
+                                   radius, mass, inertia=inertia, species=np.concatenate([bed[4] for bed in beds]))
         self.forces = ContactForces(
             radius=self.state.radius, mass=self.state.mass,
-            grain_grain=PairLaw.of(config.contacts["grain_grain"].law),
-            grain_wall=PairLaw.of(config.contacts["grain_wall"].law),
-            grain_base=PairLaw.of(config.contacts["grain_base"].law),
+            **{pair: PairLaw.of(models.default.law, [entry.contact.law for entry in models.table])
+               for pair, models in config.pair_models.items()},
             driver=self.driver, cell_radius=config.cell.radius, side_wall=config.cell.side_wall,
             base=config.cell.base, gravity=config.run.gravity, replica_of=self.replica_of, replicas=self.replicas,
-            neighbours=NeighbourList(2.0 * grains.radius, config.run.skin * grains.radius, group_size=grains.count),
-            friction={pair: contact.friction for pair, contact in config.contacts.items()}, inertia=inertia, dt=self.dt)
+            neighbours=NeighbourList(2.0 * radius.max(), config.run.skin * radius.min(), group_size=grains.count,
+                                     radius=radius if radius.min() < radius.max() else None),
+            friction={pair: [entry.contact.friction for entry in models.table] for pair, models in config.pair_models.items()},
+            species=self.state.species, species_count=len(grains.species), inertia=inertia, dt=self.dt)
         self.step_count = 0
         self.checkpoint_step = 0
         self.intervals_done = None  # None while settling, then output intervals measured
@@ -132,15 +134,8 @@ class Simulation:
         self.base_work = np.zeros(self.replicas)
         self.dissipated = np.zeros(self.replicas)
         self.losses = np.zeros((self.replicas, len(PAIR_TYPES), len(MECHANISMS)))
-        self.base_log = BaseContactLog(total, self.dt)
+        self.base_log = BaseContactLog(self.state.count, self.dt)
         self.backend, self.stepper = make_stepper(self)
-
-    def _insert(self, seed):
-        """Positions and velocities (m, m/s; (N, 3) each) of the bed a run with ``seed`` starts from."""
-        grains, rng = self.config.grains, np.random.default_rng(seed)
-        position = insert_grains(grains.count, grains.radius, self.config.cell.radius, self.driver.stroke,
-                                 grains.packing, rng)
-        return position, rng.normal(scale=grains.initial_speed / math.sqrt(3.0), size=(grains.count, 3))
 
     @property
     def base_area(self):
@@ -293,7 +288,8 @@ class Simulation:
             own = {name: values[replica_of_episode == r] for name, values in episodes.items()}
             own["grain"] = own["grain"] - grains.start
             state = ParticleState(s.position[grains], s.velocity[grains], s.radius[grains], s.mass[grains], end,
-                                  s.angular_velocity[grains], None if s.inertia is None else s.inertia[grains])
+                                  s.angular_velocity[grains], None if s.inertia is None else s.inertia[grains],
+                                  s.species[grains])
             records.append(IntervalRecord(start, end, float(work[r]), float(dissipated[r]), float(energy[r]), steps,
                                           own, state))
         return records

@@ -14,7 +14,8 @@ def _in_place(instance, attribute, value):
 @attrs.define(eq=False)
 class ParticleState:
     """Positions (m), velocities (m/s) and angular velocities (rad/s), shape (N, 3); radii (m),
-    masses (kg) and moments of inertia (kg m²), shape (N,); the time ``t`` in s. The arrays are
+    masses (kg), moments of inertia (kg m²) and species indices (into ``config.grains.species``;
+    all 0 by default), shape (N,); the time ``t`` in s. The arrays are
     updated in place by the integrator; assigning one writes into it.
 
     Grains rotate when ``inertia`` is given. The integrator then advances ``coordinates`` =
@@ -31,6 +32,7 @@ class ParticleState:
     t: float = 0.0
     angular_velocity: np.ndarray = attrs.field(default=None, on_setattr=_in_place)
     inertia: np.ndarray = None
+    species: np.ndarray = None
     coordinates: np.ndarray = attrs.field(init=False, on_setattr=attrs.setters.frozen)
     rates: np.ndarray = attrs.field(init=False, on_setattr=attrs.setters.frozen)
 
@@ -46,6 +48,8 @@ class ParticleState:
             object.__setattr__(self, "velocity", rates[:n])
             spin = rates[n:]
         object.__setattr__(self, "angular_velocity", spin)
+        if self.species is None:
+            self.species = np.zeros(n, dtype=np.intp)
         object.__setattr__(self, "coordinates", coordinates)
         object.__setattr__(self, "rates", rates)
 

@@ -17,8 +17,12 @@ Each function returns None when every check passes and raises ``ConformanceError
 AssertionError, so pytest shows it as a test failure) at the first check that fails; its
 ``check`` attribute and the start of its message name the check, the rest gives the values.
 Defaults describe the paper's grain (radius 2.3 mm, mass 6.74 mg, impact speed 0.54 m/s);
-pass your own scales if your law is meant for other grains.
+pass your own scales if your law is meant for other grains. A law written per unit size (one
+declaring the reserved ``effective_radius``/``effective_mass``, ``granflow.contact.base``) is
+probed at R_eff = radius and m_eff = mass, a grain against a wall.
 """
+import functools
+
 import attrs
 import numpy as np
 
@@ -47,7 +51,8 @@ def check_contact_law(law, radius=2.3e-3, mass=6.74e-6, velocity=0.54, numba=Non
 
     fields
         a frozen attrs class with a ``name``; its fields are the parameters of ``normal_force``
-        after (overlap, overlap_rate), in order; ``damping_parameter`` is one of them or None.
+        after (overlap, overlap_rate) and the geometry names it declares, in order;
+        ``damping_parameter`` is one of them or None.
     zero_force
         F(0, 0) = 0.
     elementwise
@@ -66,47 +71,51 @@ def check_contact_law(law, radius=2.3e-3, mass=6.74e-6, velocity=0.54, numba=Non
         does: without reference counting, so they may not allocate arrays) and,
         called with floats, they equal the numpy results to 1e-12.
     contact_time
-        ``contact_time(mass, v)`` is positive and finite at the impact speeds.
+        ``contact_time(mass, v)`` (``contact_time(mass, v, radius)`` for a law declaring
+        ``effective_radius``) is positive and finite at the impact speeds.
     energy_conservation
         with the damping parameter set to 0 (a law without one must be elastic), a
         ``granflow.impact`` at each impact speed has restitution 1 within 1e-3.
     """
     cls = type(law)
     _check_fields(law)
+    geometry = {"effective_radius": radius, "effective_mass": mass}
+    force, energy = (functools.update_wrapper(functools.partial(method, **geometry), method)  # errors name it
+                     for method in (law.force, law.energy))
     overlap_scale = 0.01 * radius
-    reference = evaluate("zero_force", law.force, np.array([overlap_scale]), np.zeros(1))[0]
-    at_zero = evaluate("zero_force", law.force, np.zeros(1), np.zeros(1))[0]
+    reference = evaluate("zero_force", force, np.array([overlap_scale]), np.zeros(1))[0]
+    at_zero = evaluate("zero_force", force, np.zeros(1), np.zeros(1))[0]
     if not abs(at_zero) <= 1e-12 * abs(reference):
         raise ConformanceError("zero_force", f"normal_force(0, 0) = {at_zero:.9g} N, expected 0 "
                                              f"(F({overlap_scale:g} m, 0) = {reference:g} N)")
 
     overlap, rate = (a.ravel() for a in np.meshgrid(OVERLAP_SHARES * radius, _RATE_SHARES * velocity))
-    force = evaluate("elementwise", law.force, overlap, rate)
-    scalar = np.array([evaluate("elementwise", law.force, float(d), float(r)) for d, r in zip(overlap, rate)])
-    reverse = evaluate("elementwise", law.force, overlap[::-1].copy(), rate[::-1].copy())[::-1]
-    if np.shape(force) != overlap.shape:
+    forces = evaluate("elementwise", force, overlap, rate)
+    scalar = np.array([evaluate("elementwise", force, float(d), float(r)) for d, r in zip(overlap, rate)])
+    reverse = evaluate("elementwise", force, overlap[::-1].copy(), rate[::-1].copy())[::-1]
+    if np.shape(forces) != overlap.shape:
         raise ConformanceError("elementwise", f"normal_force on arrays of shape {overlap.shape} gave shape "
-                                              f"{np.shape(force)}")
+                                              f"{np.shape(forces)}")
     for name, other in (("scalar calls", scalar), ("the reversed arrays", reverse)):
-        bad = ~close(force, other, 1e-12)
+        bad = ~close(forces, other, 1e-12)
         if bad.any():
             k = int(np.argmax(bad))
             raise ConformanceError("elementwise", f"normal_force on arrays differs from {name}: at overlap "
-                                                  f"{overlap[k]:g} m, rate {rate[k]:g} m/s, {force[k]:.9g} vs "
+                                                  f"{overlap[k]:g} m, rate {rate[k]:g} m/s, {forces[k]:.9g} vs "
                                                   f"{other[k]:.9g} N")
 
-    if (force < 0.0).any():  # NaN is left to the extreme_overlap check
-        k = int(np.argmin(np.where(force < 0.0, force, 0.0)))
+    if (forces < 0.0).any():  # NaN is left to the extreme_overlap check
+        k = int(np.argmin(np.where(forces < 0.0, forces, 0.0)))
         raise ConformanceError("no_attraction", f"normal_force({overlap[k]:g} m, {rate[k]:g} m/s) = "
-                                                f"{force[k]:.9g} N < 0 (the force must be clipped at zero)")
+                                                f"{forces[k]:.9g} N < 0 (the force must be clipped at zero)")
 
-    _check_energy(law, OVERLAP_SHARES[1:] * radius)
-    _check_extreme(law, overlap, rate, force, OVERLAP_SHARES * radius)
+    _check_energy(force, energy, OVERLAP_SHARES[1:] * radius)
+    _check_extreme(force, energy, overlap, rate, forces, OVERLAP_SHARES * radius)
     if numba is not False:
         points = {cls.normal_force: [(0.01 * radius, 0.5 * velocity), (0.0, 0.0), (1e-3 * radius, -velocity)],
                   cls.elastic_energy: [(0.01 * radius,), (0.0,)]}
-        check_numba(cls, points, law.parameters(), required=numba is True)
-    _check_impacts(law, mass, velocity)
+        check_numba(cls, points, law.arguments(radius, mass), required=numba is True)
+    _check_impacts(law, mass, velocity, radius)
 
 
 def check_driver(driver, duration=None, samples=200001):
@@ -196,10 +205,11 @@ def _check_fields(law):
     if not attrs.has(cls):
         raise ConformanceError("fields", f"{cls.__name__} is not an attrs class (decorate it with @attrs.frozen)")
     fields = tuple(f.alias for f in attrs.fields(cls) if f.init)
-    names = cls.parameter_names()
+    names, geometry = cls.parameter_names(), cls.geometry_names()
     if fields != names:
+        after = ", ".join(("overlap", "overlap_rate", *geometry))
         raise ConformanceError("fields", f"{cls.__name__}'s fields {fields} must equal the parameters of "
-                                         f"normal_force after (overlap, overlap_rate): {names}")
+                                         f"normal_force after ({after}): {names}")
     if not isinstance(getattr(cls, "name", None), str) or not cls.name.isidentifier():
         raise ConformanceError("fields", f"{cls.__name__}.name must be an identifier, "
                                          f"got {getattr(cls, 'name', None)!r}")
@@ -214,14 +224,15 @@ def _check_fields(law):
             raise ConformanceError("fields", f"{cls.__name__} is not frozen (use @attrs.frozen)")
 
 
-def _check_energy(law, overlap):
-    energy_at_zero = evaluate("elastic_energy", law.energy, np.zeros(1))[0]
+def _check_energy(force, energy, overlap):
+    """The elastic_energy check: ``force(δ, rate)`` and ``energy(δ)`` the law's, geometry bound."""
+    energy_at_zero = evaluate("elastic_energy", energy, np.zeros(1))[0]
     if energy_at_zero != 0.0:
         raise ConformanceError("elastic_energy", f"elastic_energy(0) = {energy_at_zero:.9g} J, expected 0")
     h = 1e-4 * overlap
-    slope = (evaluate("elastic_energy", law.energy, overlap + h)
-             - evaluate("elastic_energy", law.energy, overlap - h)) / (2.0 * h)
-    elastic = evaluate("elastic_energy", law.force, overlap, np.zeros_like(overlap))
+    slope = (evaluate("elastic_energy", energy, overlap + h)
+             - evaluate("elastic_energy", energy, overlap - h)) / (2.0 * h)
+    elastic = evaluate("elastic_energy", force, overlap, np.zeros_like(overlap))
     bad = ~close(slope, elastic, 1e-6)
     if bad.any():
         k = int(np.argmax(bad))
@@ -229,16 +240,17 @@ def _check_energy(law, overlap):
                                                  f"{slope[k]:.9g} N but normal_force(overlap, 0) = {elastic[k]:.9g} N")
 
 
-def _check_extreme(law, overlap, rate, force, grid):
-    energy = evaluate("extreme_overlap", law.energy, grid)
-    if not np.isfinite(force).all():
-        k = int(np.argmax(~np.isfinite(force)))
-        raise ConformanceError("extreme_overlap", f"normal_force({overlap[k]:g} m, {rate[k]:g} m/s) = {force[k]} N")
-    if not np.isfinite(energy).all():
-        k = int(np.argmax(~np.isfinite(energy)))
-        raise ConformanceError("extreme_overlap", f"elastic_energy({grid[k]:g} m) = {energy[k]} J")
-    elastic = evaluate("extreme_overlap", law.force, grid, np.zeros_like(grid))
-    for name, values, units in (("normal_force(overlap, 0)", elastic, "N"), ("elastic_energy", energy, "J")):
+def _check_extreme(force, energy, overlap, rate, forces, grid):
+    """The extreme_overlap check: ``forces`` = ``force(overlap, rate)``, ``grid`` the overlaps."""
+    energies = evaluate("extreme_overlap", energy, grid)
+    if not np.isfinite(forces).all():
+        k = int(np.argmax(~np.isfinite(forces)))
+        raise ConformanceError("extreme_overlap", f"normal_force({overlap[k]:g} m, {rate[k]:g} m/s) = {forces[k]} N")
+    if not np.isfinite(energies).all():
+        k = int(np.argmax(~np.isfinite(energies)))
+        raise ConformanceError("extreme_overlap", f"elastic_energy({grid[k]:g} m) = {energies[k]} J")
+    elastic = evaluate("extreme_overlap", force, grid, np.zeros_like(grid))
+    for name, values, units in (("normal_force(overlap, 0)", elastic, "N"), ("elastic_energy", energies, "J")):
         falls = np.diff(values) < -1e-12 * np.abs(values).max()
         if falls.any():
             k = int(np.argmax(falls))
@@ -247,19 +259,23 @@ def _check_extreme(law, overlap, rate, force, grid):
                                                       f"{grid[k + 1]:g} m")
 
 
-def _check_impacts(law, mass, velocity):
+def _check_impacts(law, mass, velocity, radius):
+    """The contact_time and energy_conservation checks (m_eff = ``mass`` kg, R_eff = ``radius`` m
+    for a law that declares it)."""
     from granflow.contact.impact import impact
 
     speeds = [share * velocity for share in _IMPACT_SHARES]
+    geometry = (radius,) if "effective_radius" in type(law).geometry_names() else ()
     for speed in speeds:
-        t_c = evaluate("contact_time", law.contact_time, mass, speed)
+        t_c = evaluate("contact_time", law.contact_time, mass, speed, *geometry)
         if not (np.isfinite(t_c) and t_c > 0):
-            raise ConformanceError("contact_time", f"contact_time({mass:g} kg, {speed:g} m/s) = {t_c:.9g} s")
+            arguments = ", ".join([f"{mass:g} kg", f"{speed:g} m/s", *(f"{r:g} m" for r in geometry)])
+            raise ConformanceError("contact_time", f"contact_time({arguments}) = {t_c:.9g} s")
     name = type(law).damping_parameter
     elastic = law.with_parameters(**{name: 0.0}) if name else law
     for speed in speeds:
         try:
-            restitution = impact(elastic, speed, mass).restitution
+            restitution = impact(elastic, speed, mass, effective_radius=radius).restitution
         except Exception as exc:
             raise ConformanceError("energy_conservation", f"impact at {speed:g} m/s failed: "
                                                           f"{type(exc).__name__}: {exc}") from None

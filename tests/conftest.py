@@ -1,14 +1,18 @@
 """Shared fixtures; ``--validation`` runs the long statistical checks marked ``validation``.
 
 A test that runs the engine takes the ``backend`` fixture and so runs once on each backend (as
-HOOMD-blue's tests take its ``device``); ``load_bed`` loads the paper's bed on it.
+HOOMD-blue's tests take its ``device``); ``load_bed`` loads the paper's bed on it. The suite builds no ahead-of-time kernel modules
+(``GRANFLOW_AHEAD_OF_TIME=0``, inherited by the runs it starts): each costs about 25 s and only
+later runs would use it; ``test_ahead_of_time.py`` turns the builds back on.
 """
+import os
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = ROOT / "configs"
+os.environ.setdefault("GRANFLOW_AHEAD_OF_TIME", "0")
 PAPER_MASS = 6.74e-6
 """Grain mass of the paper's bed, kg."""
 PAPER_STIFFNESS = 1.47e7

@@ -45,7 +45,9 @@ class Dynamics:
 
     @parameters.default
     def _parameters(self):
-        return tuple(self.law.parameters())
+        """The law's arguments after (overlap, overlap_rate): m_eff = m where it declares it (a law
+        that needs the grain's radius, e.g. ``hertz_material``, is a one-line error: the study has none)."""
+        return tuple(self.law.arguments(effective_mass=self.mass))
 
     def overlap_acceleration(self, base_acceleration, overlap, rate):
         """d²δ/dt² = a_b + g − F(δ, dδ/dt)/m in m/s², F = 0 where δ ≤ 0 (the contact equation

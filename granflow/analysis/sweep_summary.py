@@ -70,7 +70,7 @@ def summary_columns(sweep, results):
                               f"swept value of {key}" + ("" if units else " (SI units of the run config)")))
     columns += [Column("seed", "i4", "1", "run.seed"),
                 Column("frequency", "f8", "Hz", "base frequency (1 / base period)"),
-                Column("grain_radius", "f8", "m", "grain radius")]
+                Column("grain_radius", "f8", "m", "grain radius (species: count-weighted mean of their radii)")]
     return columns + [*results,
                       Column(WALL_TIME, "f8", "s", "wall-clock time of the run"),
                       Column("status", "str", "1", "done or failed"),
@@ -83,7 +83,7 @@ def summary_row(point, results, error):
     row = {"point": point.index, "name": point.name, "variant": point.variant or "", **point.values,
            "status": "failed" if error else "done", "message": error or ""}
     if point.config is not None:
-        row.update(seed=point.config.run.seed, frequency=1.0 / point.period, grain_radius=point.config.grains.radius)
+        row.update(seed=point.config.run.seed, frequency=1.0 / point.period, grain_radius=point.config.grains.mean_radius)
     row.update(results or {})
     return row
 

@@ -10,6 +10,8 @@ def add_arguments(parser):
     parser.add_argument("--repeats", type=int, default=5, help="timed blocks per size (the median is shown)")
     parser.add_argument("--backends", default="numpy,numba", help="comma-separated backends")
     parser.add_argument("--replicas", default="1", help="comma-separated replica counts (run.replicas)")
+    parser.add_argument("--radius-ratio", type=float, default=None,
+                        help="bidisperse beds: the config's grains and grains this many times larger, in equal volumes")
 
 
 def main(args):
@@ -19,13 +21,18 @@ def main(args):
     sizes, replica_counts = _integers("--sizes", args.sizes), _integers("--replicas", args.replicas)
     if args.repeats < 1:
         raise InputError(f"--repeats: must be at least 1, got {args.repeats}")
+    if args.radius_ratio is not None and not args.radius_ratio >= 1.0:
+        raise InputError(f"--radius-ratio: must be a number >= 1, got {args.radius_ratio!r}")
     backends = [backend.strip() for backend in args.backends.split(",")]
     for backend in backends:
         if backend not in BACKENDS:
             raise InputError(f"--backends: {backend!r} is not a backend (known: {', '.join(BACKENDS)})")
+    if args.radius_ratio is not None:
+        print(f"bidisperse beds: grains and grains {args.radius_ratio:g} times larger, in equal volumes", flush=True)
     for backend in backends:
         rows = [row for replicas in replica_counts
-                for row in bench_table(args.config, sizes, args.repeats, backend=backend, replicas=replicas)]
+                for row in bench_table(args.config, sizes, args.repeats, backend=backend, replicas=replicas,
+                                       radius_ratio=args.radius_ratio)]
         print(format_table(rows, backend), flush=True)
     return 0
 

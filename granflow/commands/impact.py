@@ -6,11 +6,12 @@ The oblique and frictional impact is ``granflow.contact.oblique_impact.oblique_i
 """
 import contextlib
 
-from granflow.contact.impact import impact
+from granflow.contact.impact import impact, pair_effective_radius
 from granflow.contact.oblique_impact import oblique_impact
 from granflow.errors import ConfigError, InputError
 
-OPTIONS = {"velocity": "--velocity", "effective_mass": "--effective-mass", "dt": "--dt",
+OPTIONS = {"velocity": "--velocity", "effective_mass": "--effective-mass", "effective_radius": "--effective-radius",
+           "dt": "--dt",
            "tangential_velocity": "--tangential-velocity", "angular_velocity": "--angular-velocity",
            "radius": "--radius", "inertia_factor": "--inertia-factor", "pair": "--pair", "backend": "--backend",
            "tangential": "--tangential", "rolling": "--rolling"}
@@ -23,6 +24,9 @@ def add_arguments(parser):
     parser.add_argument("--law", required=True, help="contact law name (see `granflow plugins`)")
     parser.add_argument("--velocity", type=float, required=True, help="impact speed, m/s")
     parser.add_argument("--effective-mass", type=float, required=True, help="effective mass, kg")
+    parser.add_argument("--effective-radius", type=float,
+                        help="effective radius R_eff, m (r on a wall, r1 r2/(r1 + r2) between two grains): required by a "
+                             "law written per unit size, e.g. hertz_material; default with --radius: the pair's")
     parser.add_argument("--integrator", default="velocity_verlet")
     parser.add_argument("--dt", type=float, help="time step, s (default: contact time / 100; 1/5 to 1e-6 of it, and "
                         "no longer than the damping time)")
@@ -91,11 +95,12 @@ def _oblique(args, submodels):
 
 def _impact(law, args, submodels):
     if not _oblique(args, submodels):  # the head-on impact, as granflow.impact computes it
-        return impact(law, args.velocity, args.effective_mass, integrator=args.integrator, dt=args.dt)
+        return impact(law, args.velocity, args.effective_mass, integrator=args.integrator, dt=args.dt,
+                      effective_radius=_effective_radius(args))
     return oblique_impact(law, args.velocity, args.effective_mass, integrator=args.integrator, dt=args.dt,
                   tangential_velocity=args.tangential_velocity, angular_velocity=args.angular_velocity,
                   radius=args.radius, inertia_factor=args.inertia_factor, pair=args.pair, backend=args.backend,
-                  **submodels)
+                  effective_radius=args.effective_radius, **submodels)
 
 
 def _submodel_spec(option, text):
@@ -139,11 +144,18 @@ def _calibrated_law(args, law_cls, parameters):
     law = _law(law_cls, {**parameters, damping_name: 0.0})
     try:
         damping = granflow.calibrate(law, args.restitution, args.velocity, args.effective_mass,
-                                     integrator=args.integrator)
+                                     integrator=args.integrator, effective_radius=_effective_radius(args))
     except ConfigError as exc:
         raise ConfigError("--restitution" if exc.path == "restitution" else exc.path, exc.message) from None
     print(f"calibrated {damping_name} = {damping:.8g}")
     return law.with_parameters(**{damping_name: damping})
+
+
+def _effective_radius(args):
+    """R_eff (m) of the impact: ``--effective-radius``, else the pair's from ``--radius`` (or None)."""
+    if args.effective_radius is not None:
+        return args.effective_radius
+    return pair_effective_radius(args.radius, args.pair)
 
 
 @contextlib.contextmanager

@@ -5,6 +5,7 @@
   granflow plot contact-laws SUMMARY.nc -o laws.png               the variants of a sweep side by side
   granflow plot contact-models SUMMARY.nc -o models.png           flux and dissipation split per variant
   granflow plot single-particle SP.nc -o DIR                      Figs. 3-4 and the phase maps
+  granflow plot segregation RUN.nc -o seg.png                     species heights and segregation index
 
 A figure is written to its -o path (.png added if it has no extension; another extension
 matplotlib knows, such as .pdf or .svg, chooses that format). A file of the wrong kind, or one
@@ -31,7 +32,11 @@ def add_arguments(parser):
     single = figures.add_parser("single-particle", help="the single-particle figures: trajectories, e_a against "
                                 "v/v_b, phase maps")
     single.add_argument("inputs", nargs=1, metavar="SP.nc", help="netCDF file of granflow single-particle")
-    for sub in (flux, trajectories, laws, models):
+    segregation = figures.add_parser("segregation", help="each species' centre-of-mass height and the segregation "
+                                     "index against time (the segregation diagnostic)")
+    segregation.add_argument("inputs", nargs=1, metavar="RUN.nc", help="netCDF file of a run with the segregation "
+                             "diagnostic")
+    for sub in (flux, trajectories, laws, models, segregation):
         sub.add_argument("-o", "--output", required=True, metavar="OUT.png", help="figure file to write")
     single.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the PNG files")
 
@@ -56,6 +61,10 @@ def main(args):
         written = [plots.plot_contact_laws(args.inputs[0], args.output)]
     elif args.figure == "contact-models":
         written = [plots.plot_contact_models(args.inputs[0], args.output)]
+    elif args.figure == "segregation":
+        from granflow.analysis.segregation_plot import plot_segregation
+
+        written = [plot_segregation(args.inputs[0], args.output)]
     else:
         written = plots.plot_single_particle(args.inputs[0], args.output)
     for path in written:

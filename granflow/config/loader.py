@@ -45,8 +45,8 @@ def read_yaml(path):
 
 
 def apply_override(data, assignment):
-    """Set ``dotted.key=value`` in nested plain data (value parsed as YAML; list items by index;
-    spaces around the key, its parts and the value are ignored)."""
+    """Set ``dotted.key=value`` in nested plain data (value parsed as YAML; list items by index or
+    by the ``name`` of a mapping item; spaces around the key, its parts and the value are ignored)."""
     key, sep, raw = assignment.partition("=")
     parts = [part.strip() for part in key.split(".")]
     key = ".".join(parts)
@@ -75,9 +75,14 @@ def _child(node, part, path):
 
 
 def _index(node, part, path):
-    if not part.isdigit() or int(part) >= len(node):
+    """The index of list item ``part``: a position, or the ``name`` of a mapping in the list (a
+    species: ``grains.large.radius``)."""
+    if part.isdigit() and int(part) < len(node):
+        return int(part)
+    named = [k for k, item in enumerate(node) if isinstance(item, dict) and item.get("name") == part]
+    if not named:
         raise ConfigError(path, f"no list item {part!r} (the list has {len(node)})")
-    return int(part)
+    return named[0]
 
 
 def load_config(path, overrides=(), registry=None):

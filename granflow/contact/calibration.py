@@ -3,24 +3,26 @@ import functools
 import hashlib
 import json
 
-from granflow.config.fields import parse_number
-from granflow.contact.impact import contact_time, integrate_impact
+from granflow.contact.impact import contact_time, impact_scales, integrate_impact
 from granflow.errors import ConfigError
 
 _EXPANSIONS = 60
 
 
-def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_verlet", **parameters):
+def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_verlet", effective_radius=None,
+              **parameters):
     """The value of ``law``'s damping parameter for which a binary impact at ``velocity`` (m/s)
-    with ``effective_mass`` (kg) has coefficient of restitution ``restitution``.
+    with ``effective_mass`` (kg) and, for a law that declares it, ``effective_radius`` R_eff (m)
+    has coefficient of restitution ``restitution``.
 
     ``law`` is a ContactLaw class, an instance, or a registered name; ``parameters`` are the law's
     other parameters (e.g. ``stiffness=1.47e7``). The restitution is measured by ``impact`` with
     the production integrator, and the damping found by Brent's method to |Δe| < 1e-7.
     """
-    velocity = parse_number(velocity, "velocity", minimum=0, exclusive_minimum=True)
-    effective_mass = parse_number(effective_mass, "effective_mass", minimum=0, exclusive_minimum=True)
+    velocity, effective_mass, effective_radius = impact_scales(velocity, effective_mass, effective_radius)
     law_cls = _law_class(law)
+    if "effective_radius" not in law_cls.geometry_names():
+        effective_radius = None  # unused by the law
     name = law_cls.damping_parameter
     if name is None:
         raise ConfigError("restitution", f"contact law {law_cls.name!r} has no damping parameter to calibrate")
@@ -35,10 +37,11 @@ def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_v
 
     def excess(damping):
         trial = law_cls(**parameters, **{name: damping})
-        dt = trial.contact_time(effective_mass, velocity) / 100.0
-        return integrate_impact(trial, velocity, effective_mass, integrator, dt).restitution - restitution
+        dt = contact_time(trial, effective_mass, velocity, effective_radius) / 100.0
+        return (integrate_impact(trial, velocity, effective_mass, integrator, dt, effective_radius).restitution
+                - restitution)
 
-    upper = _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass)
+    upper = _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass, effective_radius)
     for _ in range(_EXPANSIONS):
         if excess(upper) < 0.0:
             return brentq(excess, 0.0, upper, xtol=1e-14, rtol=1e-12)
@@ -46,15 +49,33 @@ def calibrate(law, restitution, velocity, effective_mass, integrator="velocity_v
     raise ConfigError("restitution", f"no damping of law {law_cls.name!r} reaches e = {restitution} at {velocity} m/s")
 
 
-def _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass):
+def _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass, effective_radius=None):
     """A damping that dissipates a fair share of the impact energy: m_eff / t_c in the law's
     units times the overlap-dependence the law's damping term carries (found by one trial)."""
     probe = law_cls(**parameters, **{name: 0.0})
-    t_c = contact_time(probe, effective_mass, velocity)
+    t_c = contact_time(probe, effective_mass, velocity, effective_radius)
     overlap = velocity * t_c / 3.0
     unit_damping = law_cls(**parameters, **{name: 1.0})
-    per_unit = unit_damping.force(overlap, velocity) - probe.force(overlap, velocity)
+    geometry = effective_radius, effective_mass
+    per_unit = unit_damping.force(overlap, velocity, *geometry) - probe.force(overlap, velocity, *geometry)
     return 0.5 * effective_mass * velocity / t_c / per_unit
+
+
+def _cache_entry(law, restitution, velocity, effective_mass, effective_radius):
+    """(path, key) of a calibration in the on-disk cache; the key names R_eff (m) only when it
+    is not None, so the keys of laws without it are those they always had."""
+    from granflow import cache
+    from granflow.contact import impact as impact_module
+    from granflow.integrate import verlet
+
+    fields = {"law": f"{type(law).__module__}.{type(law).__qualname__}",
+              "parameters": [repr(value) for value in law.parameters()], "restitution": repr(restitution),
+              "velocity": repr(velocity), "effective_mass": repr(effective_mass),
+              "source": cache.source_digest(type(law), impact_module, verlet, calibrate, _initial_damping_scale)}
+    if effective_radius is not None:
+        fields["effective_radius"] = repr(effective_radius)
+    key = json.dumps(fields, sort_keys=True)
+    return cache.cache_dir("calibration") / f"{hashlib.sha256(key.encode()).hexdigest()[:24]}.json", key
 
 
 def _law_class(law):
@@ -66,27 +87,23 @@ def _law_class(law):
 
 
 @functools.lru_cache(maxsize=256)
-def calibrate_cached(law, restitution, velocity, effective_mass):
+def calibrate_cached(law, restitution, velocity, effective_mass, effective_radius=None):
     """``calibrate`` for a law instance (its damping ignored), memoised in the process and on
-    disk (``granflow.cache``, keyed on the law's parameters and the source of the law, the
-    impact model and the integrator): sweeps, repeated config loads and later runs calibrate
-    each distinct pair type once."""
+    disk (``granflow.cache``, keyed on the law's parameters, the impact's m_eff (kg), v (m/s)
+    and, for a law that declares it, R_eff (m), and the source of the law, the impact model and
+    the integrator): sweeps, repeated config loads and later runs calibrate each distinct pair
+    type once."""
     from granflow import cache
-    from granflow.contact import impact as impact_module
-    from granflow.integrate import verlet
 
-    key = json.dumps({"law": f"{type(law).__module__}.{type(law).__qualname__}",
-                      "parameters": [repr(value) for value in law.parameters()], "restitution": repr(restitution),
-                      "velocity": repr(velocity), "effective_mass": repr(effective_mass),
-                      "source": cache.source_digest(type(law), impact_module, verlet, calibrate, _initial_damping_scale)},
-                     sort_keys=True)
-    path = cache.cache_dir("calibration") / f"{hashlib.sha256(key.encode()).hexdigest()[:24]}.json"
+    if "effective_radius" not in law.geometry_names():
+        effective_radius = None  # unused by the law, and not in its key
+    path, key = _cache_entry(law, restitution, velocity, effective_mass, effective_radius)
     try:
         stored = json.loads(path.read_text(encoding="utf-8"))
         if stored["key"] == key:
             return float.fromhex(stored["damping"])
     except (OSError, ValueError, KeyError):
         pass
-    damping = calibrate(law, restitution, velocity, effective_mass)
+    damping = calibrate(law, restitution, velocity, effective_mass, effective_radius=effective_radius)
     cache.write_atomically(path, json.dumps({"key": key, "damping": float(damping).hex()}))
     return damping

@@ -69,33 +69,46 @@ class ImpactResult:
         math.isnan(a) and math.isnan(b))), hash=False)  # nan (no incoming slip) equals nan: results stay comparable
 
 
-def impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None):
+def impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None, effective_radius=None):
     """Integrate one head-on collision of ``law`` (a ContactLaw instance) at ``velocity`` m/s.
 
-    ``effective_mass`` in kg (m for a grain on a wall, m/2 for two equal grains); ``dt`` in s,
-    ``None`` for 1/100 of the law's estimated contact time. The contact time is located inside
-    the last step by cubic Hermite interpolation of δ(t), so it is not quantised to dt.
+    ``effective_mass`` in kg (m for a grain on a wall, m/2 for two equal grains, m_i m_j/(m_i +
+    m_j) in general); ``effective_radius`` R_eff in m (r on a wall, R_i R_j/(R_i + R_j) between
+    two grains), required by a law that declares it (``ContactLaw.geometry_names``) and unused
+    by the others; ``dt`` in s, ``None`` for 1/100 of the law's estimated contact time. The
+    contact time is located inside the last step by cubic Hermite interpolation of δ(t), so it
+    is not quantised to dt.
 
-    A ConfigError (naming ``velocity``, ``effective_mass``, ``dt`` or the damping parameter) if a
-    value is not positive and finite, if dt is not within t_c / MAX_CONTACT_STEPS to
-    t_c / MIN_CONTACT_STEPS, or if the damping's time scale is shorter than dt
-    (``unresolved_damping``); a NumericalError if the collision does not end within 50 contact
-    times.
+    A ConfigError (naming ``velocity``, ``effective_mass``, ``effective_radius``, ``dt`` or the
+    damping parameter) if a value is not positive and finite (or R_eff is missing), if dt is not
+    within t_c / MAX_CONTACT_STEPS to t_c / MIN_CONTACT_STEPS, or if the damping's time scale is
+    shorter than dt (``unresolved_damping``); a NumericalError if the collision does not end
+    within 50 contact times.
     """
-    velocity = parse_number(velocity, "velocity", minimum=0, exclusive_minimum=True)
-    effective_mass = parse_number(effective_mass, "effective_mass", minimum=0, exclusive_minimum=True)
-    t_c = contact_time(law, effective_mass, velocity)
+    velocity, effective_mass, effective_radius = impact_scales(velocity, effective_mass, effective_radius)
+    t_c = contact_time(law, effective_mass, velocity, effective_radius)
     if dt is None:
         dt = t_c / 100.0
     dt = parse_number(dt, "dt", minimum=0, exclusive_minimum=True)
     check_time_step(dt, t_c, t_c, "t_c")
-    check_damping(law, effective_mass, velocity, dt)
-    return integrate_impact(law, velocity, effective_mass, integrator, dt)
+    check_damping(law, effective_mass, velocity, dt, effective_radius)
+    return integrate_impact(law, velocity, effective_mass, integrator, dt, effective_radius)
 
 
-def check_damping(law, effective_mass, velocity, dt):
-    """ConfigError naming the law's damping parameter (or ``dt``) if dt (s) does not resolve it."""
-    unresolved = unresolved_damping(law, effective_mass, velocity, dt, "lower the damping, or dt")
+def impact_scales(velocity, effective_mass, effective_radius=None):
+    """(v in m/s, m_eff in kg, R_eff in m or None) checked positive and finite (ConfigError
+    naming ``velocity``, ``effective_mass`` or ``effective_radius``)."""
+    velocity = parse_number(velocity, "velocity", minimum=0, exclusive_minimum=True)
+    effective_mass = parse_number(effective_mass, "effective_mass", minimum=0, exclusive_minimum=True)
+    if effective_radius is not None:
+        effective_radius = parse_number(effective_radius, "effective_radius", minimum=0, exclusive_minimum=True)
+    return velocity, effective_mass, effective_radius
+
+
+def check_damping(law, effective_mass, velocity, dt, effective_radius=None):
+    """ConfigError naming the law's damping parameter (or ``dt``) if dt (s) does not resolve it
+    (m_eff in kg, v in m/s, R_eff in m for a law that declares it)."""
+    unresolved = unresolved_damping(law, effective_mass, velocity, dt, "lower the damping, or dt", effective_radius)
     if unresolved:
         raise ConfigError(law.damping_parameter or "dt", unresolved)
 
@@ -123,11 +136,23 @@ class ObliqueArguments:
     pair: str
     backend: str
 
+    def effective_radius(self):
+        """R_eff (m) of the pair (``pair_effective_radius``)."""
+        return pair_effective_radius(self.radius, self.pair)
+
     def slip(self, tangential_velocity, angular_velocity):
         """The contact points' slip u = v_t − ω r (base) or v_t − 2 ω r (two grains), m/s."""
         if angular_velocity == 0.0:
             return tangential_velocity
         return tangential_velocity - (2.0 if self.pair == "grain_grain" else 1.0) * angular_velocity * self.radius
+
+
+def pair_effective_radius(radius, pair):
+    """R_eff (m) of an engine impact's ``pair`` of grains of ``radius`` (m): r on the base, r/2
+    between the two equal grains (None without a radius)."""
+    if radius is None:
+        return None
+    return radius / 2.0 if pair == "grain_grain" else radius
 
 
 def oblique_arguments(tangential_velocity=0.0, angular_velocity=0.0, tangential=None, rolling=None, radius=None,
@@ -167,11 +192,12 @@ def _submodel(value, path, base, kind):
     return build_component(kind, value, path)
 
 
-def integrate_impact(law, velocity, effective_mass, integrator, dt):
+def integrate_impact(law, velocity, effective_mass, integrator, dt, effective_radius=None):
     """``impact`` without its checks (``calibrate`` brackets dampings beyond the resolved range):
-    ``velocity`` (m/s), ``effective_mass`` (kg) and ``dt`` (s) positive floats."""
+    ``velocity`` (m/s), ``effective_mass`` (kg) and ``dt`` (s) positive floats, ``effective_radius``
+    (m) one for a law that declares it."""
     stepper = make_integrator(integrator) if isinstance(integrator, str) else integrator
-    params = law.parameters()
+    params = law.arguments(effective_radius, effective_mass)
 
     def force(overlap, rate):
         touching = overlap >= 0.0  # the first touch (δ = 0, approaching) already feels a dashpot
@@ -182,56 +208,64 @@ def integrate_impact(law, velocity, effective_mass, integrator, dt):
 
     x, v, t = np.zeros(1), np.full(1, float(velocity)), 0.0
     stepper.start(x, v, t, dt, acceleration)
-    max_overlap, contact_time, steps, free_steps = 0.0, None, 0, 0
-    limit = MAX_CONTACT_TIMES * law.contact_time(effective_mass, velocity) / dt
+    max_overlap, ended, steps, free_steps = 0.0, None, 0, 0
+    limit = MAX_CONTACT_TIMES * contact_time(law, effective_mass, velocity, effective_radius) / dt
     while steps < limit:
         x0, v0 = x[0], v[0]
         stepper.step(x, v, t, dt, acceleration)
         t += dt
         steps += 1
         max_overlap = max(max_overlap, x[0])
-        if contact_time is None and force(x, v)[0] <= 0.0:
-            contact_time = t - dt + end_within_step(x0, v0, x[0], v[0], dt, force)
-        elif contact_time is not None and x[0] < 0.0:  # separated; now fly free
+        if ended is None and force(x, v)[0] <= 0.0:
+            ended = t - dt + end_within_step(x0, v0, x[0], v[0], dt, force)
+        elif ended is not None and x[0] < 0.0:  # separated; now fly free
             free_steps += 1
             if free_steps > FREE_STEPS:
-                return ImpactResult(float(-v[0] / velocity), float(contact_time), float(max_overlap), dt, steps)
+                return ImpactResult(float(-v[0] / velocity), float(ended), float(max_overlap), dt, steps)
     raise NumericalError(f"impact at {velocity} m/s did not end within {steps} steps ({MAX_CONTACT_TIMES} contact "
                          f"times)")
 
 
-def contact_time(law, effective_mass, velocity):
-    """``law.contact_time(effective_mass, velocity)`` in s; a ConfigError (no key path) naming
-    the law's parameters if it is not a positive finite number (a parameter out of range)."""
+def contact_time(law, effective_mass, velocity, effective_radius=None):
+    """``law.contact_time(effective_mass, velocity)`` in s (m_eff in kg, v in m/s), with
+    ``effective_radius`` R_eff (m) as third argument for a law that declares it (and only then:
+    a law without it keeps its two-argument ``contact_time``). A ConfigError naming
+    ``effective_radius`` if such a law gets None; one (no key path) naming the law's parameters
+    if the time is not a positive finite number (a parameter out of range)."""
+    law.geometry(effective_radius, effective_mass)  # a ConfigError if a declared value is missing
+    radius = (effective_radius,) if "effective_radius" in law.geometry_names() else ()
     try:
-        t_c = float(law.contact_time(effective_mass, velocity))
+        t_c = float(law.contact_time(effective_mass, velocity, *radius))
     except (OverflowError, ZeroDivisionError, ValueError):
         t_c = math.nan
     if not (math.isfinite(t_c) and t_c > 0.0):
-        raise ConfigError("", f"the contact time of {law!r} at {velocity:g} m/s with m_eff = {effective_mass:g} kg "
-                              f"is not a positive finite number: a parameter is out of range")
+        where = "".join(f", R_eff = {value:g} m" for value in radius)
+        raise ConfigError("", f"the contact time of {law!r} at {velocity:g} m/s with m_eff = {effective_mass:g} kg"
+                              f"{where} is not a positive finite number: a parameter is out of range")
     return t_c
 
 
-def damping_time(law, effective_mass, velocity):
+def damping_time(law, effective_mass, velocity, effective_radius=None):
     """The time scale m_eff / c of the law's damping, s (inf without damping): c (N s/m) is
     ∂F/∂(dδ/dt) at the largest overlap of an elastic impact at ``velocity`` (m/s), where
-    ½ m_eff v² is stored elastically; an explicit step longer than it cannot follow the dashpot."""
-    params = law.parameters()
-    overlap = elastic_max_overlap(law, effective_mass, velocity)
+    ½ m_eff v² is stored elastically; an explicit step longer than it cannot follow the dashpot.
+    ``effective_radius`` (m): for a law that declares it."""
+    params = law.arguments(effective_radius, effective_mass)
+    overlap = elastic_max_overlap(law, effective_mass, velocity, effective_radius)
     damping = (law.normal_force(overlap, velocity, *params) - law.normal_force(overlap, 0.0, *params)) / velocity
     return effective_mass / damping if damping > 0.0 else math.inf
 
 
-def elastic_max_overlap(law, effective_mass, velocity):
-    """The overlap (m) at which the law's elastic energy equals ½ m_eff v² (bisection)."""
-    params = law.parameters()
+def elastic_max_overlap(law, effective_mass, velocity, effective_radius=None):
+    """The overlap (m) at which the law's elastic energy equals ½ m_eff v² (bisection; R_eff in
+    m for a law that declares it)."""
+    params = law.arguments(effective_radius, effective_mass)
 
     def stored(overlap):
         return law.elastic_energy(overlap, *params)
 
-    energy, high = 0.5 * effective_mass * velocity**2, max(velocity * contact_time(law, effective_mass, velocity),
-                                                           math.ulp(0.0))
+    t_c = contact_time(law, effective_mass, velocity, effective_radius)
+    energy, high = 0.5 * effective_mass * velocity**2, max(velocity * t_c, math.ulp(0.0))
     for _ in range(2100):  # doublings from the smallest float to the largest
         if not stored(high) < energy:
             break
@@ -243,12 +277,13 @@ def elastic_max_overlap(law, effective_mass, velocity):
     return high
 
 
-def unresolved_damping(law, effective_mass, velocity, dt, remedy):
+def unresolved_damping(law, effective_mass, velocity, dt, remedy, effective_radius=None):
     """None if a step ``dt`` (s) resolves the law's damping at ``velocity`` (m/s), else the
     reason, as text ending in ``remedy`` (what to lower) "below" the damping time: dt above
     ``damping_time`` gives garbage (a restitution of 3e4 at a Kuwabara–Kono damping of 1e9, an
-    energy balance missing by 16 times the base work)."""
-    tau = damping_time(law, effective_mass, velocity)
+    energy balance missing by 16 times the base work). m_eff in kg, R_eff in m (for a law that
+    declares it)."""
+    tau = damping_time(law, effective_mass, velocity, effective_radius)
     if dt <= tau:
         return None
     return (f"the damping time m_eff/c = {tau:.3g} s (at an impact of {velocity:g} m/s) is shorter than the time step "

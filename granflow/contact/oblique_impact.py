@@ -29,7 +29,7 @@ MAX_OVERLAP = 0.5
 
 def oblique_impact(law, velocity, effective_mass, integrator="velocity_verlet", dt=None, *, tangential_velocity=0.0,
                    angular_velocity=0.0, tangential=None, rolling=None, radius=None,
-                   inertia_factor=DEFAULT_INERTIA_FACTOR, pair="grain_base", backend="auto"):
+                   inertia_factor=DEFAULT_INERTIA_FACTOR, pair="grain_base", backend="auto", effective_radius=None):
     """One impact of ``law`` (a ContactLaw instance) at normal speed ``velocity`` (m/s) with an
     incoming ``tangential_velocity`` v_t (m/s) and spin ``angular_velocity`` ω (rad/s) and the
     pair's ``tangential``/``rolling`` sub-models, each a TangentialModel / RollingModel instance
@@ -37,7 +37,9 @@ def oblique_impact(law, velocity, effective_mass, integrator="velocity_verlet", 
     "friction": 0.3}``); ``radius`` the grain radius (m; required with a sub-model or a spin),
     ``inertia_factor`` f (I = f m r²), ``pair`` "grain_base" (a grain of mass ``effective_mass``
     on the static base) or "grain_grain" (two equal grains of twice it, module docstring of
-    ``granflow.contact.impact``), ``backend`` as ``run.backend``.
+    ``granflow.contact.impact``), ``backend`` as ``run.backend``; ``effective_radius`` R_eff (m)
+    for a law that declares it, by default the pair's (``radius`` on the base, ``radius``/2
+    between the two grains; on the engine a given R_eff must be that one).
 
     Without a sub-model this is ``impact`` (head-on; v_t and ω pass unchanged, β = −1). With one
     the engine runs it; ``dt`` None is 1/100 of the shortest of the contact time and the
@@ -49,15 +51,30 @@ def oblique_impact(law, velocity, effective_mass, integrator="velocity_verlet", 
     effective_mass = parse_number(effective_mass, "effective_mass", minimum=0, exclusive_minimum=True)
     oblique = oblique_arguments(tangential_velocity, angular_velocity, tangential, rolling, radius, inertia_factor,
                                 pair, backend)
+    effective_radius = _effective_radius(oblique, effective_radius)
     if oblique.friction.active:
-        contact_time(law, effective_mass, velocity)  # a ConfigError for a law out of range, before the engine
+        contact_time(law, effective_mass, velocity, effective_radius)  # a ConfigError for a law out of range first
         return engine_impact(law, velocity, effective_mass, integrator, dt, oblique)
-    result = impact(law, velocity, effective_mass, integrator, dt)
+    result = impact(law, velocity, effective_mass, integrator, dt, effective_radius)
     if oblique.tangential_velocity == 0.0 and oblique.angular_velocity == 0.0:
         return result
     slip = oblique.slip(oblique.tangential_velocity, oblique.angular_velocity)
     return attrs.evolve(result, tangential_velocity=oblique.tangential_velocity,
                         angular_velocity=oblique.angular_velocity, tangential_restitution=-1.0 if slip else math.nan)
+
+
+def _effective_radius(oblique, effective_radius):
+    """R_eff (m) of an oblique impact: the given one, else the pair's (None without a radius);
+    with a sub-model (the engine fills R_eff from the grains) a ConfigError naming
+    ``effective_radius`` unless a given one is the pair's."""
+    if effective_radius is None:
+        return oblique.effective_radius()
+    effective_radius = parse_number(effective_radius, "effective_radius", minimum=0, exclusive_minimum=True)
+    pair_radius = oblique.effective_radius()
+    if oblique.friction.active and not math.isclose(effective_radius, pair_radius, rel_tol=1e-12):
+        raise ConfigError("effective_radius", f"{effective_radius:g} m is not the engine pair's R_eff = "
+                                              f"{pair_radius:g} m (radius on the base, radius/2 between two grains)")
+    return effective_radius
 
 
 def engine_impact(law, velocity, effective_mass, integrator, dt, oblique):
@@ -67,7 +84,8 @@ def engine_impact(law, velocity, effective_mass, integrator, dt, oblique):
     the law as the kernels evaluate it (δ > 0); the outgoing velocities after the force has
     returned to zero and the bodies have flown apart freely for a few steps."""
     simulation = _impact_simulation(law, velocity, effective_mass, integrator, dt, oblique)
-    params = law.parameters()
+    effective_radius = oblique.effective_radius()
+    params = law.arguments(effective_radius, effective_mass)
 
     def force(overlap, rate):
         touching = overlap > 0.0  # the kernels' contact test
@@ -87,7 +105,7 @@ def engine_impact(law, velocity, effective_mass, integrator, dt, oblique):
     s.start_integrator()
     overlap, rate = normal_motion()
     max_overlap, ended, steps, free_steps, touched = 0.0, None, 0, 0, False
-    limit = MAX_CONTACT_TIMES * law.contact_time(effective_mass, velocity) / dt
+    limit = MAX_CONTACT_TIMES * contact_time(law, effective_mass, velocity, effective_radius) / dt
     while steps < limit:
         before = overlap, rate
         s.advance(1)
@@ -144,8 +162,9 @@ def _impact_simulation(law, velocity, effective_mass, integrator, dt, oblique):
     idle = PairContact(_undamped(law), None, velocity)  # the pair types that never touch: no checks to trip
     contacts = {p: PairContact(law, None, velocity, False, oblique.friction) if p == pair else idle
                 for p in PAIR_TYPES}
-    config = attrs.evolve(config, contacts=contacts, integrator=stepper)
-    t_c = contact_time(law, effective_mass, velocity)
+    config = attrs.evolve(config, pair_models={p: config.pair_models[p].with_contact(contacts[p]) for p in PAIR_TYPES},
+                          integrator=stepper)
+    t_c = contact_time(law, effective_mass, velocity, oblique.effective_radius())
     scales = [(scale, f"{kind} model {getattr(oblique.friction, kind).name!r} time scale")
               for scale, where, kind in submodel_time_scales(config) if where == pair]
     shortest, what = min([(t_c, "t_c"), *scales])
@@ -153,7 +172,7 @@ def _impact_simulation(law, velocity, effective_mass, integrator, dt, oblique):
         dt = shortest / 100.0
     dt = parse_number(dt, "dt", minimum=0, exclusive_minimum=True)
     check_time_step(dt, t_c, shortest, what)
-    check_damping(law, effective_mass, velocity, dt)
+    check_damping(law, effective_mass, velocity, dt, oblique.effective_radius())
     config = attrs.evolve(config, run=attrs.evolve(config.run, dt=dt, duration=max(1.0, 2.0 * dt)),
                           output=attrs.evolve(config.output, interval=max(1.0, 2.0 * dt)))
     with warnings.catch_warnings():  # dt was checked above against this impact's own time scales

@@ -71,7 +71,7 @@ class SliderModel:
         (m/s): the spring's half period π/√(k_max μ_m) at the impact's largest overlap, and the
         dashpot's relaxation time 1/(γ μ_m); ``mobility`` μ_m (1/kg) is the inverse inertia
         of the motion the slider acts on (e.g. (1 + 1/f)/m_eff for the slip of solid spheres)."""
-        overlap = impact_overlap(law, effective_mass, velocity)
+        overlap = impact_overlap(law, effective_mass, velocity, effective_radius)
         k = self.spring_stiffness(overlap, effective_radius, effective_mass)
         gamma = float(self.dashpot(overlap, effective_radius, effective_mass, *self.parameters()))
         times = [3.141592653589793 / (k * mobility) ** 0.5] if k > 0 else []
@@ -112,18 +112,19 @@ def constant_dashpot(overlap, effective_radius, effective_mass, stiffness, dampi
     return damping + 0.0 * overlap
 
 
-def impact_overlap(law, effective_mass, velocity):
+def impact_overlap(law, effective_mass, velocity, effective_radius=None):
     """The largest overlap (m) of an elastic impact of ``law`` at ``velocity`` (m/s): where its
-    elastic energy reaches ½ m_eff v²."""
+    elastic energy reaches ½ m_eff v² (m_eff in kg; R_eff in m for a law that declares it)."""
     from scipy.optimize import brentq  # imported on use: granflow starts without scipy
 
     target = 0.5 * effective_mass * velocity * velocity
     high = 1e-12
-    while law.energy(high) < target:
+    while law.energy(high, effective_radius, effective_mass) < target:
         high *= 2.0
         if high > 1.0:
             return 1.0
-    return brentq(lambda overlap: law.energy(overlap) - target, 0.0, high, xtol=1e-18)
+    return brentq(lambda overlap: law.energy(overlap, effective_radius, effective_mass) - target, 0.0, high,
+                  xtol=1e-18)
 
 
 def slider_fields_doc(model):

@@ -4,8 +4,9 @@ from granflow.variable import Column, Variable
 from granflow.diagnostics.collisions import CollisionTyping
 from granflow.diagnostics.heat_flux import HeatFlux
 from granflow.diagnostics.profiles import Profiles
+from granflow.diagnostics.segregation import Segregation
 
-BUILTIN_DIAGNOSTICS = (HeatFlux, CollisionTyping, Profiles)
+BUILTIN_DIAGNOSTICS = (HeatFlux, CollisionTyping, Profiles, Segregation)
 
-__all__ = ["Diagnostic", "TimingOption", "Variable", "Column", "HeatFlux", "CollisionTyping", "Profiles",
+__all__ = ["Diagnostic", "TimingOption", "Variable", "Column", "HeatFlux", "CollisionTyping", "Profiles", "Segregation",
            "BUILTIN_DIAGNOSTICS"]

@@ -21,9 +21,12 @@ import attrs
 import numpy as np
 
 from granflow.config.fields import number
+from granflow.contact.impact import contact_time as law_contact_time
 from granflow.diagnostics.base import Diagnostic
 from granflow.diagnostics.collision_types import (COLLISION_TYPES, EXTENDED_CONTACT_TIME_FACTOR, EXTENDED_MIN_EPISODES,
                                                   FLAG_ATTRIBUTES, collision_type)
+from granflow.diagnostics.species_split import shares
+from granflow.diagnostics.species_typing import typing_by_species
 from granflow.variable import Column, Variable
 
 INTERACTION_FIELDS = {
@@ -153,8 +156,7 @@ class CollisionTyping(Diagnostic):
         first, last = group[0], group[-1]
         incoming = first["grain_velocity_in"] - first["base_velocity_in"]
         contact_time = sum(e["end"] - e["start"] for e in group)
-        law = s.config.contacts["grain_base"].law
-        reference = law.contact_time(s.config.grains.mass, max(abs(incoming), 1e-6))
+        reference = _reference_contact_time(s, int(first["grain"]), max(abs(incoming), 1e-6))
         kind = collision_type(len(group), contact_time, reference, extended_episodes=self.extended_episodes,
                               extended_factor=self.extended_contact_factor)
         return (int(first["grain"]), first["start"], float(s.driver.phase(first["start"])), incoming,
@@ -171,7 +173,7 @@ class CollisionTyping(Diagnostic):
         table = self.interactions()
         codes = table["interaction_type"]
         energy = table["interaction_energy_gained"]
-        total_energy = energy.sum()
+        type_shares = shares(codes - 1, energy, len(COLLISION_TYPES))
         variables = {name: Variable(table[name], units, long_name, ("interaction",), events=True)
                      for name, (units, long_name) in INTERACTION_FIELDS.items()}
         variables["interaction_type"] = Variable(codes.astype(np.int32), "1", "grain-base collision type",
@@ -186,9 +188,9 @@ class CollisionTyping(Diagnostic):
                     mean, units, f"mean {long_name} in type {kind} interactions")
             variables[f"collisions_type_{kind}"] = Variable(int(chosen.sum()), "1", f"type {kind} interactions")
             variables[FRACTIONS[kind].name] = FRACTIONS[kind].variable(float(chosen.mean()) if codes.size else math.nan)
-            variables[SHARES[kind].name] = SHARES[kind].variable(
-                float(energy[chosen].sum() / total_energy) if total_energy else math.nan)
+            variables[SHARES[kind].name] = SHARES[kind].variable(float(type_shares[code - 1]))
         variables.update(self._phase_resolved(table))
+        variables.update(typing_by_species(s, table))  # per species, for a bed of several
         return variables
 
     def _phase_resolved(self, table):
@@ -203,3 +205,10 @@ class CollisionTyping(Diagnostic):
                                            "heat flux carried by interactions starting in each phase bin "
                                            "(sums to the heat flux of all typed interactions)", ("phase_bin",)),
         }
+
+
+def _reference_contact_time(simulation, grain, velocity):
+    """The contact time (s) of a grain of ``grain``'s species meeting the base at ``velocity``
+    (m/s), with its species' grain–base model at m_eff = m and R_eff = r of its reference grain."""
+    entry = simulation.config.pair_models["grain_base"].table[simulation.state.species[grain]]
+    return law_contact_time(entry.contact.law, entry.effective_mass, velocity, entry.effective_radius)

@@ -7,6 +7,8 @@ import numpy as np
 from granflow.config.fields import number
 from granflow.diagnostics.base import Diagnostic, TimingOption
 from granflow.diagnostics.blocking import block_average
+from granflow.diagnostics.species_split import (grain_species, group_totals, several, shares_of_totals, species_names,
+                                                species_variable)
 from granflow.variable import Column, Variable
 
 MEAN = Column("mean_heat_flux", "f8", "W m-2", "mean heat flux injected by the base per unit base area")
@@ -40,6 +42,12 @@ class HeatFlux(Diagnostic):
     below it, after at least ``min_cycles`` base periods; ``run.duration`` stays the ceiling.
     A sweep's ``timing.measure`` rule sets ``min_cycles``; its summary tabulates the mean, its
     error, whether the error converged and the collision count.
+
+    A bed of several species also gets each species' share of the base's work (1; from the
+    work of the grain–base contact episodes that ended in the measurement, grouped by the
+    species of their grain as ``collision_typing`` groups its energy by type), the mean flux
+    carried by each species (that share of ``mean_heat_flux``, W m⁻²; they sum to it) and each
+    species' episode count, along the ``species`` dimension (``granflow.diagnostics.species_split``).
     """
 
     name = "heat_flux"
@@ -53,6 +61,10 @@ class HeatFlux(Diagnostic):
     _energy: list = attrs.field(factory=list, init=False)
     _elapsed: float = attrs.field(default=0.0, init=False)
     _episodes: int = attrs.field(default=0, init=False)
+    _names: tuple = attrs.field(default=(), init=False)
+    _species: object = attrs.field(default=None, init=False)
+    _species_work: object = attrs.field(default=None, init=False)
+    _species_episodes: object = attrs.field(default=None, init=False)
 
     @classmethod
     def summary_columns(cls):
@@ -65,6 +77,9 @@ class HeatFlux(Diagnostic):
     def begin(self, simulation):
         self._area = simulation.base_area
         self._period = simulation.driver.period
+        if several(simulation):
+            self._names, self._species = species_names(simulation), grain_species(simulation)
+            self._species_work, self._species_episodes = np.zeros(len(self._names)), np.zeros(len(self._names), int)
 
     def record(self, interval):
         duration = interval.end - interval.start
@@ -73,6 +88,10 @@ class HeatFlux(Diagnostic):
         self._energy.append(interval.energy)
         self._elapsed += duration
         self._episodes += len(interval.episodes["grain"])
+        if self._names:
+            species = self._species[np.asarray(interval.episodes["grain"], dtype=int)]
+            self._species_work = self._species_work + group_totals(species, interval.episodes["work"], len(self._names))
+            self._species_episodes = self._species_episodes + np.bincount(species, minlength=len(self._names))
 
     def estimate(self):
         """The BlockEstimate of the mean flux so far (W m⁻²; see the class docstring)."""
@@ -99,6 +118,21 @@ class HeatFlux(Diagnostic):
             CONVERGED.name: CONVERGED.variable(int(estimate.converged)),
             COLLISIONS.name: COLLISIONS.variable(self._episodes),
             "heat_flux": Variable(np.array(self._flux), "W m-2", "heat flux per output interval", ("interval",)),
+            **(self._by_species(estimate.mean) if self._names else {}),
+        }
+
+    def _by_species(self, mean):
+        """The per-species results of a bed of several species (see the class docstring)."""
+        share = shares_of_totals(self._species_work)
+        return {
+            "heat_flux_share_by_species": species_variable(
+                share, "1", "share of the base's work (grain-base episodes) done on each species", self._names),
+            "mean_heat_flux_by_species": species_variable(
+                share * mean, "W m-2", "mean heat flux carried by each species (its share of mean_heat_flux)",
+                self._names),
+            "grain_base_collisions_by_species": species_variable(
+                self._species_episodes.astype(np.int32), "1", "grain-base contact episodes of each species",
+                self._names),
         }
 
     @classmethod

@@ -2,6 +2,7 @@
 import hashlib
 import json
 
+import numpy as np
 import yaml
 
 from granflow._version import __version__
@@ -9,17 +10,23 @@ from granflow._version import __version__
 
 def output_layout(simulation):
     """A dict: ``grains`` (count), ``radius``/``mass``/``inertia`` arrays (``inertia`` None when the
-    grains do not rotate), ``replicas`` (count) and
-    ``grain_replica`` (each grain's replica), ``attributes`` (global, text)."""
+    grains do not rotate), ``species_index`` (each grain's species index) and ``species_names``
+    (and, for a bed of several species, ``species``: each grain's species name, as the viewer
+    writers take it from ``granflow.io.export.run_frames``),
+    ``replicas`` (count) and ``grain_replica`` (each grain's replica), ``attributes`` (global:
+    text, and each calibrated pair type's damping — per species pair, in the order of
+    ``granflow.config.contacts.PairModels.table``, when the bed has several species)."""
     config = simulation.config
-    calibrated = {f"calibrated_damping_{pair}": contact.law.parameters()[contact.law.parameter_names().index(
-                  contact.law.damping_parameter)]
+    calibrated = {f"calibrated_damping_{pair}": _calibrated_damping(config, pair)
                   for pair, contact in config.contacts.items() if contact.calibrated}
     return {
         "grains": simulation.state.count,
         "radius": simulation.state.radius,
         "mass": simulation.state.mass,
         "inertia": simulation.state.inertia,
+        "species_index": simulation.state.species,
+        "species_names": config.grains.names,
+        **({"species": np.array(config.grains.names)[simulation.state.species]} if len(config.grains.names) > 1 else {}),
         "replicas": simulation.replicas,
         "grain_replica": simulation.replica_of,
         "attributes": {
@@ -35,6 +42,13 @@ def output_layout(simulation):
             **calibrated,
         },
     }
+
+
+def _calibrated_damping(config, pair):
+    """A pair type's calibrated damping: one value, or one per species pair (table order)."""
+    values = [contact.law.parameters()[contact.law.parameter_names().index(contact.law.damping_parameter)]
+              for contact in (entry.contact for entry in config.pair_models[pair].table)]
+    return values[0] if len(config.grains.species) == 1 else values
 
 
 def run_identity(simulation):

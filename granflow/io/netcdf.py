@@ -81,6 +81,11 @@ class NetcdfWriter(Writer):
         _define(ds, "xyz", ("xyz",), "1", "Cartesian component (0: x, 1: y, 2: z up)", "i4")[:] = [0, 1, 2]
         _define(ds, "grain_radius", ("grain",), "m", "grain radius")[:] = layout["radius"]
         _define(ds, "grain_mass", ("grain",), "kg", "grain mass")[:] = layout["mass"]
+        if len(layout["species_names"]) > 1:  # a one-species bed's file is as it always was
+            species = _define(ds, "grain_species", ("grain",), "1", "grain species", "i4")
+            species[:] = layout["species_index"]
+            species.setncatts({"flag_values": np.arange(len(layout["species_names"]), dtype="i4"),
+                               "flag_meanings": " ".join(layout["species_names"])})
         ds.setncatts(layout["attributes"])
         ds.sync()
         self.dataset = ds

@@ -27,7 +27,8 @@ def make_stepper(simulation):
 
 def _compiled_stepper(simulation):
     """The compiled stepper: the ahead-of-time module when one was built for these laws (no
-    numba import), else numba's JIT kernel, from which the ahead-of-time module is then built."""
+    numba import), else numba's JIT kernel, from which the ahead-of-time module is then built (unless
+    ``$GRANFLOW_AHEAD_OF_TIME`` is 0)."""
     from granflow.kernels import ahead_of_time
     from granflow.kernels.numba_backend import NumbaStepper, kernel_source, load_kernels
 
@@ -60,6 +61,6 @@ def _compiled_stepper(simulation):
         from granflow.kernels.numpy_stepper import NumpyStepper
 
         return "numpy", NumpyStepper(simulation)
-    if compiled is None:
+    if compiled is None and ahead_of_time.builds_enabled():
         ahead_of_time.build_once(kernels, digest, key)
     return "numba", stepper

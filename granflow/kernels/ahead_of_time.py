@@ -12,7 +12,9 @@ Its name carries the kernel source's digest, the integrator, the CPU and the Pyt
 versions, so an edited law, template or toolchain gets a new module, never a stale one. If the
 build fails (no C compiler; or a numba without ``numba.pycc``, which numba has marked "pending
 deprecation" since 0.57) the run goes on with the JIT kernel, with one warning; the reason is
-kept beside the cache so that later runs do not try again.
+kept beside the cache so that later runs do not try again. ``GRANFLOW_AHEAD_OF_TIME=0`` turns
+the builds off (modules already built still load): the test suite does, as its runs compile many
+kernels that no later run uses.
 """
 import hashlib
 import importlib.machinery
@@ -25,6 +27,7 @@ import tempfile
 import warnings
 
 from granflow.cache import cache_dir, write_atomically
+from granflow.errors import ConfigError
 
 ENTRY_POINTS = {"verlet": ("evaluate", "run_verlet"), "gear": ("evaluate", "run_gear")}
 """The kernel functions an ahead-of-time module exports, per integrator."""
@@ -61,6 +64,18 @@ def build_failure(kernel_digest, integrator):
 
 def _failure_marker(kernel_digest, integrator):
     return cache_dir("kernels") / f"{module_name(kernel_digest, integrator)}.failed"
+
+
+BUILD_SWITCH = "GRANFLOW_AHEAD_OF_TIME"
+"""Environment variable: ``0`` builds no ahead-of-time modules, ``1`` (or unset) builds them."""
+
+
+def builds_enabled():
+    """Whether runs build ahead-of-time modules (``$GRANFLOW_AHEAD_OF_TIME``, default on)."""
+    value = os.environ.get(BUILD_SWITCH, "1")
+    if value not in ("0", "1"):
+        raise ConfigError(f"${BUILD_SWITCH}", f"must be 0 or 1, got {value!r}")
+    return value == "1"
 
 
 def build_once(kernels, kernel_digest, integrator):

@@ -72,16 +72,18 @@ def _header(law_classes, frictions):
         names = cls.parameter_names()
         digest = source_digest(cls.normal_force, cls.elastic_energy)
         lines.append(f"# {tag}: {cls.__module__}.{cls.__qualname__}, source {digest}")
-        unpacked = "".join(f", p[{k}]" for k in range(len(names)))
+        geometry = {"effective_radius": "r_eff", "effective_mass": "m_eff"}
+        unpacked = "".join(f", {geometry[name]}" for name in cls.geometry_names())
+        unpacked += "".join(f", p[{k}]" for k in range(len(names)))
         lines += [
             f"from {cls.__module__} import {cls.__qualname__} as _{tag}_LAW",
             f"_{tag}_normal_force = njit(cache=True, error_model='numpy')(_{tag}_LAW.normal_force)",
             f"_{tag}_elastic_energy = njit(cache=True, error_model='numpy')(_{tag}_LAW.elastic_energy)",
             "@njit(cache=True, inline='always', error_model='numpy')",
-            f"def {tag}_FORCE(overlap, rate, p):",
+            f"def {tag}_FORCE(overlap, rate, p, r_eff, m_eff):",
             f"    return _{tag}_normal_force(overlap, rate{unpacked})",
             "@njit(cache=True, inline='always', error_model='numpy')",
-            f"def {tag}_ENERGY(overlap, p):",
+            f"def {tag}_ENERGY(overlap, p, r_eff, m_eff):",
             f"    return _{tag}_elastic_energy(overlap{unpacked})",
         ]
     return "\n".join(lines) + "\n"
@@ -91,14 +93,11 @@ def _friction_header(frictions):
     """The friction part of the header: per pair type ``<tag>_FRICTION`` (a constant: numba
     prunes the branches it guards in kernels without sub-models), its sub-models' compiled
     ``spring``/``dashpot`` and generated ``<tag>_SLIDERS`` and ``<tag>_CONTACT``;
-    ``SURFACE_FRICTION``, ``ROTATION``; ``INLINE_FORCES`` (the force evaluation is inlined into
-    the step loops of a frictionless kernel, which is faster, and called from those of a
-    frictional one, which compiles in a third of the time);
-    and, when any pair type has sub-models, the source of the shared friction functions."""
+    ``SURFACE_FRICTION``, ``ROTATION``; and, when any pair type has sub-models, the source of
+    the shared friction functions."""
     active = {tag: friction for (tag, _), friction in zip(PAIR_TYPES, frictions) if friction.active}
     lines = [f"{tag}_FRICTION = {tag in active}" for tag, _ in PAIR_TYPES]
-    lines += [f"SURFACE_FRICTION = {'GW' in active or 'GB' in active}", f"ROTATION = {bool(active)}",
-              f"INLINE_FORCES = {'never' if active else 'always'!r}"]
+    lines += [f"SURFACE_FRICTION = {'GW' in active or 'GB' in active}", f"ROTATION = {bool(active)}"]
     if not active:
         return lines
     decorator = "@njit(cache=True, error_model='numpy', _nrt=False)"  # LLVM inlines; numba's IR inlining would
@@ -165,29 +164,35 @@ class NumbaStepper:
         self.kernels = kernels
         config, n, replicas = s.config, s.state.count, s.replicas
         contacts = [config.contacts[pair] for _, pair in PAIR_TYPES]
-        self.laws = Laws(*(np.array(contact.law.parameters()) for contact in contacts),
-                         *(contact.friction.parameters() for contact in contacts))
+        tables = [[entry.contact for entry in config.pair_models[pair].table] for _, pair in PAIR_TYPES]
+        self.laws = Laws(*(_rows([contact.law.parameters() for contact in table]) for table in tables),
+                         *(tuple(_rows([contact.friction.parameters()[k] for contact in table]) for k in (0, 1))
+                           for table in tables))
         columns = [contact.friction.columns() for contact in contacts]
         neighbours = s.forces.neighbours  # the same pair-list rule as the numpy backend
         cutoff = neighbours.reach + neighbours.skin
         self.constants = Constants(dt=s.dt, gravity=config.run.gravity, cell_radius=config.cell.radius,
                                    base=config.cell.base, max_overlap=config.run.max_overlap, cutoff=cutoff,
-                                   axis_limit2=neighbours.axis_limit2)
+                                   skin=neighbours.skin, axis_limit2=neighbours.axis_limit2,
+                                   species=len(config.grains.species))
         state = s.state
         inverse_inertia = 1.0 / state.inertia if state.rotating else np.empty(0)
         self.grains = Grains(_flat(state.coordinates), _flat(state.rates), state.radius,
-                             s.replica_of.astype(np.int64), s.forces.inverse_mass, s.forces.wall_reach2,
-                             inverse_inertia, np.zeros((n, columns[1])), np.zeros((n, columns[2])))
-        capacity = pair_capacity(n, config.grains.radius, cutoff, config.run.max_overlap)
+                             s.replica_of.astype(np.int64), state.species.astype(np.int64), s.forces.inverse_mass,
+                             s.forces.wall_reach2,
+                             inverse_inertia, np.zeros((n, columns[1])), np.zeros((n, columns[2])),
+                             np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.uint8))
+        capacity = pair_capacity(n, float(state.radius.min()), cutoff, config.run.max_overlap)
         cells = CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(n, dtype=np.int64),
                          np.empty(3 * n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(6),
                          np.empty(3, dtype=np.int64))
         kept = capacity if columns[0] else 0  # the previous pairs are kept only for their histories
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
-                                 np.zeros((kept, columns[0])))
+                                 np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))
         self.pairs = PairList(first=np.empty(capacity, dtype=np.int64), second=np.empty(capacity, dtype=np.int64),
                               counts=np.array([-1, 0], dtype=np.int64), reference=np.zeros(3 * n), cells=cells,
-                              history=np.zeros((capacity, columns[0])), previous=previous)
+                              history=np.zeros((capacity, columns[0])), held=np.zeros(capacity, dtype=np.uint8),
+                              previous=previous)
         split = records.SPLIT_COLUMNS
         self.totals = Accumulators(sums=np.zeros((replicas, records.SUM_SPLIT + split)), out=np.zeros(4),
                                    per_replica=np.zeros((replicas, records.POWER_SPLIT + split)))
@@ -216,7 +221,8 @@ class NumbaStepper:
         grains = self.grains._replace(position=_flat(np.ascontiguousarray(x, dtype=float)),
                                       velocity=_flat(np.ascontiguousarray(v, dtype=float)),
                                       wall_history=self.grains.wall_history.copy(),
-                                      base_history=self.grains.base_history.copy())
+                                      base_history=self.grains.base_history.copy(),
+                                      wall_held=self.grains.wall_held.copy(), base_held=self.grains.base_held.copy())
         log = EpisodeLog(*(array.copy() for array in s.base_log.buffers))
         pairs = self.pairs if not s.state.rotating else _copy_pairs(self.pairs)  # histories do not advance
         if not self.kernels.evaluate(t, float(z_b), float(u_b), grains, a, self.laws, self.constants, pairs,
@@ -290,12 +296,14 @@ class NumbaStepper:
                 "base": (self.base_position, self.base_velocity)}
 
     def restore(self, state):
-        """Reload a state from ``checkpoint()``."""
+        """Reload a state from ``checkpoint()`` (the ``held`` flags are those of the nonzero rows)."""
         pairs = len(state["first"])
         self.pairs.first[:pairs], self.pairs.second[:pairs] = state["first"], state["second"]
-        self.pairs.history[:pairs] = state["history"]
-        self.grains.wall_history[:] = state["wall_history"]
-        self.grains.base_history[:] = state["base_history"]
+        for rows, held, saved in ((self.pairs.history[:pairs], self.pairs.held[:pairs], state["history"]),
+                                  (self.grains.wall_history, self.grains.wall_held, state["wall_history"]),
+                                  (self.grains.base_history, self.grains.base_held, state["base_history"])):
+            rows[:] = saved
+            held[:] = saved.any(axis=1)
         self.pairs.reference[:] = state["reference"]
         self.pairs.counts[:] = state["counts"]
         self.totals.out[:] = state["out"]
@@ -313,7 +321,13 @@ def _copy_pairs(pairs):
     scratch is shared)."""
     previous = PreviousPairs(*(array.copy() for array in pairs.previous))
     return pairs._replace(first=pairs.first.copy(), second=pairs.second.copy(), counts=pairs.counts.copy(),
-                          reference=pairs.reference.copy(), history=pairs.history.copy(), previous=previous)
+                          reference=pairs.reference.copy(), history=pairs.history.copy(), held=pairs.held.copy(),
+                          previous=previous)
+
+
+def _rows(values):
+    """A parameter table: one row per species pair (floats), shape (species pairs, parameters)."""
+    return np.array(values, dtype=float).reshape(len(values), -1)
 
 
 def _flat(array, rows=None):

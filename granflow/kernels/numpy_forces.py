@@ -18,23 +18,36 @@ _XYZ = np.arange(3)
 
 @attrs.frozen
 class PairLaw:
-    """A contact law bound to its parameter values (what the kernel calls per contact)."""
+    """A pair type's contact law bound to its parameter values, one row per species pair (what
+    the kernel calls per contact)."""
 
     law: object
-    parameters: tuple
+    table: np.ndarray
+    """Parameter values, (species pairs, parameters), in ``granflow.config.contacts.PairModels.table`` order."""
 
     @classmethod
-    def of(cls, law):
-        return cls(law, law.parameters())
+    def of(cls, law, species_laws=None):
+        """``law`` bound to its parameters, or to those of ``species_laws`` (one law of its
+        class per species pair, in table order)."""
+        laws = species_laws or (law,)
+        return cls(law, np.array([item.parameters() for item in laws], dtype=float).reshape(len(laws), -1))
 
-    def force(self, overlap, rate):
+    def arguments(self, index, geometry):
+        """What follows (overlap, overlap_rate) for contacts of species pairs ``index`` ((P,)):
+        the geometry the law declares (from ``geometry``, {name: (P,) array}), then the
+        parameters (floats for a one-species bed, else one value per contact)."""
+        values = tuple(float(value) for value in self.table[0]) if len(self.table) == 1 else tuple(self.table[index].T)
+        return (*(geometry[name] for name in self.law.geometry_names()), *values)
+
+    def force(self, overlap, rate, index=None, geometry=None):
         """Normal force (N) and damping power (W, ≥ 0 on average) for contacts δ > 0."""
-        force = self.law.normal_force(overlap, rate, *self.parameters)
-        elastic = self.law.normal_force(overlap, 0.0, *self.parameters)  # laws take scalars too (numba does)
+        arguments = self.arguments(index, geometry)
+        force = self.law.normal_force(overlap, rate, *arguments)
+        elastic = self.law.normal_force(overlap, 0.0, *arguments)  # laws take scalars too (numba does)
         return force, damping_power(force, elastic, rate)
 
-    def energy(self, overlap):
-        return self.law.elastic_energy(overlap, *self.parameters)
+    def energy(self, overlap, index=None, geometry=None):
+        return self.law.elastic_energy(overlap, *self.arguments(index, geometry))
 
 
 @attrs.define(eq=False)
@@ -69,7 +82,8 @@ class ContactForces:
     base_position: float = 0.0
     dissipation_power: np.ndarray = None
     contacts: list = None
-    """The last evaluation's contacts, as (law, grains, overlaps) per pair type that had any."""
+    """The last evaluation's contacts, as (law, grains, overlaps, species pairs, geometry) per pair
+    type that had any."""
     base_force_total: np.ndarray = None
     max_overlap_ratio: float = 0.0
     worst: str = ""
@@ -84,7 +98,11 @@ class ContactForces:
     log: object = None
     """A BaseContactLog to record grain–base episodes in, or None (e.g. while Gear starts)."""
     friction: dict = None
-    """Per pair type, its ``ContactFriction`` (None: frictionless)."""
+    """Per pair type, the ``ContactFriction`` of each species pair, in table order (None: frictionless)."""
+    species: np.ndarray = None
+    """Each grain's species index (default: all 0)."""
+    species_count: int = 1
+    """The number of species (grain–grain parameters are looked up at species_i S + species_j)."""
     inertia: np.ndarray = None
     """Moments of inertia (kg m², (N,)) when the grains rotate, else None."""
     dt: float = None
@@ -111,11 +129,13 @@ class ContactForces:
         self._no_contact.flags.writeable = False
         if self.replica_of is None:
             self.replica_of = np.zeros(len(self.radius), dtype=np.intp)
+        if self.species is None:
+            self.species = np.zeros(len(self.radius), dtype=np.intp)
         if self.inertia is not None:
             self._inverse_inertia = 1.0 / self.inertia
         rows = {"grain_grain": 0, "grain_wall": len(self.radius), "grain_base": len(self.radius)}
-        self.histories = {pair: SideHistory(friction, rows[pair]) for pair, friction in (self.friction or {}).items()
-                          if friction.active}
+        self.histories = {pair: SideHistory(frictions, rows[pair]) for pair, frictions in (self.friction or {}).items()
+                          if frictions[0].active}
 
     def __call__(self, x, v, t):
         """Accelerations (m/s²) at positions x (m), velocities v (m/s) and time t (s); with
@@ -181,16 +201,20 @@ class ContactForces:
         i, j, d, dist, overlap = i[touching], j[touching], d[touching], dist[kept], overlap[kept]
         normal = d / dist[:, None]
         rate = -np.einsum("ij,ij->i", v[i] - v[j], normal)
-        magnitude, dissipation = self.grain_grain.force(overlap, rate)
+        index = self.species[i] * self.species_count + self.species[j]
+        radius_i, radius_j = self.radius[i], self.radius[j]
+        geometry = None
+        if history is not None or self.grain_grain.law.geometry_names():
+            geometry = {"effective_radius": radius_i * radius_j / (radius_i + radius_j),
+                        "effective_mass": 1.0 / (self.inverse_mass[i] + self.inverse_mass[j])}
+        magnitude, dissipation = self.grain_grain.force(overlap, rate, index, geometry)
         pair_force = magnitude[:, None] * normal
         if history is not None:
-            radius_i, radius_j = self.radius[i], self.radius[j]
             sizes = (radius_i, radius_j, radius_i - 0.5 * overlap, radius_j - 0.5 * overlap,
-                     radius_i * radius_j / (radius_i + radius_j),
-                     1.0 / (self.inverse_mass[i] + self.inverse_mass[j]), overlap)
+                     geometry["effective_radius"], geometry["effective_mass"], overlap)
             tangential, torque_i, torque_j = self._friction("grain_grain", history, touching, i, normal,
                                                             (v[i] - v[j], self._spin[i], self._spin[j]), sizes,
-                                                            magnitude)
+                                                            magnitude, index)
             pair_force = pair_force + tangential
             torques = np.stack([torque_i, torque_j], axis=1).ravel()  # in pair order, i then j (as the kernel)
             grains = np.stack([3 * i[:, None] + _XYZ, 3 * j[:, None] + _XYZ], axis=1).ravel()
@@ -200,8 +224,8 @@ class ContactForces:
         plus = np.bincount((3 * i[:, None] + _XYZ).ravel(), pair_force, size)
         minus = np.bincount((3 * j[:, None] + _XYZ).ravel(), pair_force, size)
         force += (plus - minus).reshape(-1, 3)
-        self._account("grain_grain", i, dissipation, overlap, overlap / np.minimum(self.radius[i], self.radius[j]),
-                      lambda k: f"grains {i[k]} and {j[k]}")
+        self._account("grain_grain", i, dissipation, overlap, overlap / np.minimum(radius_i, radius_j),
+                      lambda k: f"grains {i[k]} and {j[k]}", index, geometry)
 
     def _side_wall(self, x, v, force):
         xy = x[:, :2]
@@ -220,14 +244,15 @@ class ContactForces:
             return
         touching, overlap, o0, o1, rate = near[kept], overlap[kept], o0[kept], o1[kept], rate[kept]
         along_x, along_y = along_x[kept], along_y[kept]
-        magnitude, dissipation = self.grain_wall.force(overlap, rate)
+        index, geometry = self.species[touching], self._surface_geometry(touching)
+        magnitude, dissipation = self.grain_wall.force(overlap, rate, index, geometry)
         flat_force[along_x] -= magnitude * o0
         flat_force[along_y] -= magnitude * o1
         if "grain_wall" in self._working:
             normal = np.column_stack([-o0, -o1, np.zeros_like(o0)])
-            self._surface_friction("grain_wall", touching, normal, v[touching], overlap, magnitude, force)
+            self._surface_friction("grain_wall", touching, normal, v[touching], overlap, magnitude, force, index)
         self._account("grain_wall", touching, dissipation, overlap, overlap / self.radius[touching],
-                      lambda k: f"grain {touching[k]} and the side wall")
+                      lambda k: f"grain {touching[k]} and the side wall", index, geometry)
 
     def _base(self, x, v, force):
         overlap, rate = base_contact(self.base_position, self.base_velocity, self.radius, x[:, 2], v[:, 2])
@@ -236,7 +261,8 @@ class ContactForces:
         if touching.size == 0:
             return overlap
         along_z = 3 * touching + 2
-        magnitude, dissipation = self.grain_base.force(overlap[touching], rate[touching])
+        index, geometry = self.species[touching], self._surface_geometry(touching)
+        magnitude, dissipation = self.grain_base.force(overlap[touching], rate[touching], index, geometry)
         self.base_force[touching] = magnitude
         self.base_force_total = np.bincount(self.replica_of[touching], magnitude, self.replicas)
         force.reshape(-1)[along_z] += magnitude
@@ -244,26 +270,34 @@ class ContactForces:
             normal = np.zeros((touching.size, 3))
             normal[:, 2] = 1.0
             relative = v[touching] - np.array([0.0, 0.0, self.base_velocity])
-            self._surface_friction("grain_base", touching, normal, relative, overlap[touching], magnitude, force)
+            self._surface_friction("grain_base", touching, normal, relative, overlap[touching], magnitude, force, index)
         self._account("grain_base", touching, dissipation, overlap[touching],
-                      overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base")
+                      overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base",
+                      index, geometry)
         return overlap
 
-    def _surface_friction(self, pair, grains, normal, relative, overlap, magnitude, force):
+    def _surface_geometry(self, grains):
+        """R_eff (m) and m_eff (kg) of ``grains`` against a wall or the base: their own."""
+        return {"effective_radius": self.radius[grains], "effective_mass": self.mass[grains]}
+
+    def _surface_friction(self, pair, grains, normal, relative, overlap, magnitude, force, index):
         """Friction of ``grains`` touching a wall or the base (unit normals towards the grains,
-        velocities relative to the surface, m/s): forces and torques added to theirs."""
+        velocities relative to the surface, m/s; species-pair ``index``): forces and torques
+        added to theirs."""
         radius = self.radius[grains]
         sizes = (radius, 0.0, radius, 0.0, radius, 1.0 / self.inverse_mass[grains], overlap)  # m as the kernel has it
         tangential, torque, _ = self._friction(pair, self._working[pair], grains, grains, normal,
-                                               (relative, self._spin[grains], (0.0, 0.0, 0.0)), sizes, magnitude)
+                                               (relative, self._spin[grains], (0.0, 0.0, 0.0)), sizes, magnitude,
+                                               index)
         force[grains] += tangential
         self._torque[grains] += torque
 
-    def _friction(self, pair, history, rows, grains, normal, motion, sizes, magnitude):
-        """The friction of contacts (history ``rows``, the first body's ``grains``): (F_t, τ_i,
-        τ_j), (P, 3) each; their losses and stored energy are accounted to the grains' replicas."""
+    def _friction(self, pair, history, rows, grains, normal, motion, sizes, magnitude, index):
+        """The friction of contacts (history ``rows``, the first body's ``grains``, species pairs
+        ``index``): (F_t, τ_i, τ_j), (P, 3) each; their losses and stored energy are accounted
+        to the grains' replicas."""
         tangential, torque_i, torque_j, losses, energy = history.evaluate(rows, normal, motion, sizes, magnitude,
-                                                                           self.dt)
+                                                                           self.dt, index)
         replica = self.replica_of[grains]
         kind = PAIR_TYPES.index(pair)
         for mechanism in (1, 2):
@@ -296,19 +330,20 @@ class ContactForces:
         """Elastic energy (J) stored in the last evaluation's contacts (normal springs, and the
         tangential and rolling springs), per replica."""
         energy = np.zeros(self.replicas)
-        for law, grains, overlap in self.contacts:
-            energy = energy + np.bincount(self.replica_of[grains], law.energy(overlap), self.replicas)
+        for law, grains, overlap, index, geometry in self.contacts:
+            energy = energy + np.bincount(self.replica_of[grains], law.energy(overlap, index, geometry), self.replicas)
         if self._spring_energy is not None:
             energy = energy + self._spring_energy
         return energy
 
-    def _account(self, pair, grains, dissipation, overlap, ratio, describe):
-        """Add contacts' damping power (W) to their grains' replicas and keep their overlaps (m)."""
+    def _account(self, pair, grains, dissipation, overlap, ratio, describe, index, geometry):
+        """Add contacts' damping power (W) to their grains' replicas and keep their overlaps (m),
+        species pairs and geometry (for their elastic energy)."""
         law = getattr(self, pair)
         power = np.bincount(self.replica_of[grains], dissipation, self.replicas)
         self.dissipation_power = self.dissipation_power + power
         self.loss_power[:, PAIR_TYPES.index(pair), 0] += power
-        self.contacts.append((law, grains, overlap))
+        self.contacts.append((law, grains, overlap, index, geometry))
         k = int(np.argmax(ratio))
         if ratio[k] > self.max_overlap_ratio:
             self.max_overlap_ratio = float(ratio[k])

@@ -18,12 +18,15 @@ MECHANISMS = ("normal", "tangential", "rolling")
 
 
 class SideHistory:
-    """One pair type's sub-models bound for numpy, and its contacts' history rows."""
+    """One pair type's sub-models bound for numpy (``frictions``: the ``ContactFriction`` of each
+    species pair, in table order, all of one layout), and its contacts' history rows."""
 
-    def __init__(self, friction, rows):
-        self.columns = friction.columns()
-        self.update = friction.bind()
-        self.parameters = tuple(tuple(values) for values in friction.parameters())
+    def __init__(self, frictions, rows):
+        self.columns = frictions[0].columns()
+        self.update = frictions[0].bind()
+        self.parameters = tuple(tuple(values) for values in frictions[0].parameters())
+        self.tables = tuple(np.array([friction.parameters()[k] for friction in frictions]) for k in (0, 1))
+        """(tangential, rolling) parameters per species pair, (species pairs, parameters) each."""
         self.history = np.zeros((rows, self.columns))
         self.keys = np.empty(0, dtype=np.int64)
         """The contacts the rows belong to, for a pair list (i N + j, sorted)."""
@@ -79,13 +82,15 @@ class SideHistory:
             rows[same] = self.history[found[same]]
         self.history = rows
 
-    def evaluate(self, rows, normal, motion, sizes, normal_force, dt):
-        """The contact update for the contacts of history ``rows`` (arrays of contacts): (F_t,
-        τ_i, τ_j) as (P, 3) arrays, the (P, 2) tangential and rolling losses (W) and the
-        stored energies (J)."""
+    def evaluate(self, rows, normal, motion, sizes, normal_force, dt, index):
+        """The contact update for the contacts of history ``rows`` (arrays of contacts, of
+        species pairs ``index``): (F_t, τ_i, τ_j) as (P, 3) arrays, the (P, 2) tangential and
+        rolling losses (W) and the stored energies (J)."""
         columns = tuple(normal.T)
         motion = tuple(tuple(vector.T) if np.ndim(vector) == 2 else vector for vector in motion)
-        force, torque_i, torque_j, losses, energy = self.update(self.parameters, self.history, rows, columns, motion,
+        parameters = self.parameters if len(self.tables[0]) == 1 else tuple(tuple(table[index].T)
+                                                                             for table in self.tables)
+        force, torque_i, torque_j, losses, energy = self.update(parameters, self.history, rows, columns, motion,
                                                                 sizes, normal_force, dt)
         return (np.column_stack(force), np.column_stack(torque_i), np.column_stack(torque_j),
                 np.column_stack(losses), energy)

@@ -11,24 +11,28 @@ Per-grain vectors are flat arrays of 3N values (grain-major: x0 y0 z0 x1 ..., th
 """
 from collections import namedtuple
 
-Grains = namedtuple("Grains", "position velocity radius replica inverse_mass wall_reach2 inverse_inertia "
-                               "wall_history base_history")
+Grains = namedtuple("Grains", "position velocity radius replica species inverse_mass wall_reach2 inverse_inertia "
+                               "wall_history base_history wall_held base_held")
 """Per-grain state: positions (m) and velocities (m/s), flat 3N, or 6N when the grains rotate
-(then followed by ∫ω dt (rad) and the angular velocities (rad/s)); radii (m), replica indices,
+(then followed by ∫ω dt (rad) and the angular velocities (rad/s)); radii (m), replica and species indices,
 1/m (1/kg), the squared distance from the axis (m²) beyond which a grain may touch the side
 wall (−1: always may, +inf: no wall) and 1/I (1/(kg m²); empty without rotation), each (N,);
 the history rows (``granflow.contact.friction``) of each grain's contact with the side wall and
-with the base, (N, columns)."""
+with the base, (N, columns), and whether each of those rows may be nonzero (``held``: 1 from a
+contact update until the row is released; (N,) uint8)."""
 
-Constants = namedtuple("Constants", "dt gravity cell_radius base max_overlap cutoff axis_limit2")
+Constants = namedtuple("Constants", "dt gravity cell_radius base max_overlap cutoff skin axis_limit2 species")
 """Run constants: time step (s), gravity (m/s², down), cell radius (m), whether the base is
-present, the overlap bound (share of a radius that stops the run), the pair-list cutoff (m)
-and the squared per-axis displacement (m²) that triggers a pair-list rebuild."""
+present, the overlap bound (share of a radius that stops the run), the pair-list cutoff (m: the
+largest pair's reach 2 r_max + skin; each pair's own is r_i + r_j + skin), the skin (m), the
+squared per-axis displacement (m²) that triggers a pair-list rebuild and the number of species S."""
 
 Laws = namedtuple("Laws", "grain_grain grain_wall grain_base grain_grain_sliders grain_wall_sliders "
                            "grain_base_sliders")
-"""Each pair type's contact-law parameter values, a float array in the law's parameter order,
-then each pair type's (tangential, rolling) sub-model parameter arrays (empty when absent)."""
+"""Each pair type's contact-law parameter table, (species pairs, parameters) in the law's
+parameter order, then each pair type's (tangential, rolling) sub-model parameter tables (no
+columns when absent). A grain–grain contact of species a, b reads row a S + b; a grain of species
+a against a wall or the base, row a (``granflow.config.contacts.PairModels.table``)."""
 
 BaseMotion = namedtuple("BaseMotion", "times position velocity")
 """The base at the end of each step of a kernel call: times (s), height z_b (m), velocity u_b (m/s)."""
@@ -38,14 +42,14 @@ CellList = namedtuple("CellList", "head following cell_of partners bounds dims")
 grain's cell per axis (3N), one grain's partners, lowest coordinate and extent per axis (m),
 cells per axis."""
 
-PairList = namedtuple("PairList", "first second counts reference cells history previous")
+PairList = namedtuple("PairList", "first second counts reference cells history held previous")
 """The Verlet pair list: sorted (i < j) candidate pairs, ``counts`` = [pairs (−1: build
 needed, < −1: −(pairs needed) when the arrays overflowed), builds], the positions at the last
 build (flat 3N, m), the search's ``CellList``, each pair's history row (capacity × columns;
-no columns without grain–grain sub-models) and a ``PreviousPairs`` to carry them through a
-rebuild."""
+no columns without grain–grain sub-models), whether each row may be nonzero (``held``, uint8,
+as ``Grains.wall_held``) and a ``PreviousPairs`` to carry them through a rebuild."""
 
-PreviousPairs = namedtuple("PreviousPairs", "first second history")
+PreviousPairs = namedtuple("PreviousPairs", "first second history held")
 """The pair list before a rebuild (same capacities as the ``PairList``; empty without
 grain–grain sub-models)."""
 

@@ -15,6 +15,12 @@ from tests.integration.test_backends import advance, bed_on_the_base
 pytest.importorskip("numba")
 
 
+@pytest.fixture(autouse=True)
+def builds_on(monkeypatch):
+    """The suite turns the builds off (tests/conftest.py); these tests are about them."""
+    monkeypatch.setenv(ahead_of_time.BUILD_SWITCH, "1")
+
+
 def kernel_keys(simulation):
     laws = [type(simulation.config.contacts[pair].law) for pair in ("grain_grain", "grain_wall", "grain_base")]
     source, digest = kernel_source(laws)
@@ -62,3 +68,13 @@ def test_a_failed_build_warns_once(monkeypatch, tmp_path):
         warnings.simplefilter("error")
         ahead_of_time.build_once(None, "0123456789abcdef", "verlet")  # the marker stops a retry
     assert list(tmp_path.glob("kernels/*.failed"))
+
+
+def test_the_switch_turns_builds_off_and_rejects_other_values(monkeypatch):
+    from granflow.errors import ConfigError
+
+    monkeypatch.setenv(ahead_of_time.BUILD_SWITCH, "0")
+    assert not ahead_of_time.builds_enabled()
+    monkeypatch.setenv(ahead_of_time.BUILD_SWITCH, "yes")
+    with pytest.raises(ConfigError, match=r"GRANFLOW_AHEAD_OF_TIME: must be 0 or 1, got 'yes'"):
+        ahead_of_time.builds_enabled()

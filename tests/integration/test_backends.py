@@ -30,7 +30,7 @@ def bed_on_the_base(load_paper, backend, law, integrator, extra=()):
     config = load_paper(*overrides, f"run.backend={backend}", f"integrator={{type: {integrator}}}",
                         "grains.packing=0.35", "grains.initial_speed=2.0", "run.settle=0", *extra)
     simulation = Simulation(config)
-    x, r = simulation.state.position, config.grains.radius
+    x, r = simulation.state.position, config.grains.species[0].radius
     x[:, 2] -= x[:, 2].min() - r - simulation.driver.stroke / 2  # the base rises into the lowest grains
     return simulation
 

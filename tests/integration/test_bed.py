@@ -33,7 +33,7 @@ def test_elastic_free_grains_conserve_energy_and_momentum(load_bed, tmp_path):
 def test_single_grain_bounces_with_calibrated_restitution(load_bed):
     config = load_bed("grains.count=1", "driver={type: static}", "run.settle=0")
     simulation = Simulation(config)
-    g, r, gap = config.run.gravity, config.grains.radius, 1e-4
+    g, r, gap = config.run.gravity, config.grains.species[0].radius, 1e-4
     simulation.state.position[0] = [0.0, 0.0, r + gap]
     simulation.state.velocity[0] = [0.0, 0.0, -math.sqrt(0.54**2 - 2 * g * gap)]  # meets the base at 0.54 m/s
     simulation.start_integrator()
@@ -85,7 +85,7 @@ def test_tapping_shapes(load_paper):
 def test_random_insertion_never_overlaps(load_paper, seed):
     simulation = Simulation(load_paper(f"run.seed={seed}", "grains.count=120", "cell.radius=0.02",
                                        "grains.packing=0.35"))
-    x, r = simulation.state.position, simulation.config.grains.radius
+    x, r = simulation.state.position, simulation.config.grains.species[0].radius
     gaps = np.linalg.norm(x[:, None] - x[None], axis=2) + np.eye(len(x))
     assert gaps.min() >= 2 * r
     assert np.hypot(x[:, 0], x[:, 1]).max() <= simulation.config.cell.radius - r
@@ -148,7 +148,7 @@ def test_auto_time_step_and_warning(load_paper):
     from granflow.timestep import resolve_time_step
 
     config = load_paper()
-    stiffest = hertz_contact_time(1.47e7, config.grains.mass / 2, 0.54)  # grain–grain is the shortest
+    stiffest = hertz_contact_time(1.47e7, config.grains.species[0].mass / 2, 0.54)  # grain–grain is the shortest
     assert resolve_time_step(config) == pytest.approx(stiffest / 100)
     with pytest.warns(UserWarning, match="run.dt"):
         resolve_time_step(load_paper("run.dt=3e-6"))

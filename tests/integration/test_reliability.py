@@ -31,17 +31,24 @@ def run_cli(*argv, config=PAPER):
 
 
 SHORT = ["--set", "run.settle=0.05", "--set", "run.duration=0.3"]
-"""The frictional case runs shorter (its step costs some three times the frictionless one)."""
+"""The frictional and species cases run shorter (the suite's time; what they add is carried state, not duration)."""
 
 
-@pytest.mark.parametrize("config, replicas", [(PAPER, 1), (PAPER, 3), (FRICTION, 2)],
-                         ids=["one", "replicas", "friction-replicas"])
-def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path, config, replicas):
-    """Bit for bit, with contact histories and rotation too (the frictional bed)."""
+SPECIES = ["--set", "grains=[{name: small, count: 34, radius: {distribution: lognormal, median: 2.0e-3, sigma: 0.1, "
+           "min: 1.6e-3, max: 2.4e-3}, mass: 6.74e-6}, {name: large, count: 3, radius: 3.5e-3, density: 1300.0}]"]
+"""Two species, one with per-grain radii drawn from each replica's seed."""
+
+
+@pytest.mark.parametrize("config, replicas, extra", [(PAPER, 1, []), (FRICTION, 2, ROLLING + SHORT),
+                                                     (PAPER, 2, SPECIES + SHORT)],
+                         ids=["one", "friction-replicas", "species-replicas"])
+def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path, config, replicas, extra):
+    """Bit for bit, with contact histories and rotation too (the frictional bed), and with
+    species of drawn radii."""
     import xarray as xr
 
     whole, killed = tmp_path / "whole.nc", tmp_path / "killed.nc"
-    run = [*RUN, "--set", f"run.replicas={replicas}", *((ROLLING + SHORT) if config == FRICTION else [])]
+    run = [*RUN, "--set", f"run.replicas={replicas}", *extra]
     assert run_cli("-o", str(whole), *run, config=config).wait() == 0
     process = run_cli("-o", str(killed), *run, config=config)
     target = checkpoint.checkpoint_path(killed)

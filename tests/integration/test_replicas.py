@@ -20,7 +20,7 @@ def lowered_bed(load_paper, backend, *overrides):
                         "output.interval=0.001", "grains.packing=0.35", "grains.initial_speed=1.0",
                         f"run.seed={SEED}", *overrides)
     simulation = Simulation(config)
-    r = config.grains.radius
+    r = config.grains.species[0].radius
     for replica in simulation.replica_list:
         x = simulation.state.position[replica.grains]
         x[:, 2] -= x[:, 2].min() - r - simulation.driver.stroke / 2

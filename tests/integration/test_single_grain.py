@@ -26,7 +26,7 @@ def test_engine_reproduces_single_particle_apparent_restitution(load_bed, tmp_pa
     simulation = one_grain(load_bed, tmp_path, "run.gravity=0", "run.duration=0.035",
                            "driver={type: sine, frequency: 15, rms_velocity: 0.54, phase: 0}")
     a = simulation.driver.a
-    simulation.state.position[0] = [0.0, 0.0, a + simulation.config.grains.radius]
+    simulation.state.position[0] = [0.0, 0.0, a + simulation.config.grains.species[0].radius]
     simulation.state.velocity[0] = [0.0, 0.0, -ratio * V_B]
     summary = simulation.run(output=simulation.output)
     engine = simulation.state.velocity[0, 2] / (ratio * V_B)  # free flight afterwards: constant speed
@@ -38,7 +38,7 @@ def test_engine_reproduces_single_particle_apparent_restitution(load_bed, tmp_pa
 
 def test_drop_on_static_base_is_one_type_one_interaction(load_bed, tmp_path):
     simulation = one_grain(load_bed, tmp_path, "driver={type: static}", "run.duration=0.02")
-    simulation.state.position[0] = [0.0, 0.0, simulation.config.grains.radius + 0.001]
+    simulation.state.position[0] = [0.0, 0.0, simulation.config.grains.species[0].radius + 0.001]
     simulation.state.velocity[0] = 0.0
     summary = simulation.run(output=simulation.output)
     assert summary["interaction_type"].tolist()[0] == 1 and summary["interaction_episodes"].tolist()[0] == 1
@@ -51,8 +51,8 @@ def test_grain_riding_on_a_gentle_base_is_extended(load_bed, tmp_path):
                            "contacts.grain_base={type: kuwabara_kono, stiffness: 1.47e7, restitution: 0.71, "
                            "reference_velocity: 0.54}")
     d = simulation.driver
-    resting = (simulation.config.grains.mass * simulation.config.run.gravity / 1.47e7) ** (2 / 3)  # static overlap
-    simulation.state.position[0] = [0.0, 0.0, d.a + simulation.config.grains.radius - resting]
+    resting = (simulation.config.grains.species[0].mass * simulation.config.run.gravity / 1.47e7) ** (2 / 3)  # static overlap
+    simulation.state.position[0] = [0.0, 0.0, d.a + simulation.config.grains.species[0].radius - resting]
     simulation.state.velocity[0] = [0.0, 0.0, -d.a * d.omega]  # moving with the base at t = 0
     summary = simulation.run(output=simulation.output)
     assert summary["interaction_type"].tolist() == [3]

@@ -256,7 +256,7 @@ def test_shipped_frequency_sweeps(name, radius):
     assert np.allclose(frequencies, np.geomspace(15.0, 20000.0, 16))
     for point, f in zip(points, frequencies):
         config = point.config
-        assert config.grains.radius == radius and config.driver.rms_velocity == 0.54
+        assert config.grains.species[0].radius == radius and config.driver.rms_velocity == 0.54
         assert config.run.duration >= 250 / f and config.run.settle >= 0.5
         heat_flux = config.diagnostics[0]
         assert (heat_flux.name, heat_flux.target_stderr, heat_flux.min_cycles) == ("heat_flux", 0.03, max(250, f))

@@ -36,13 +36,15 @@ def test_block_average_of_correlated_series_finds_the_true_error():
 
 
 def fake_simulation(gravity=G):
+    base = types.SimpleNamespace(contact=types.SimpleNamespace(law=KuwabaraKono(1.47e7, 61.0)), effective_mass=6.74e-6,
+                                 effective_radius=2.3e-3)  # the one species' grain–base model
     config = types.SimpleNamespace(run=types.SimpleNamespace(gravity=gravity),
-                                   grains=types.SimpleNamespace(mass=6.74e-6),
-                                   contacts={"grain_base": types.SimpleNamespace(law=KuwabaraKono(1.47e7, 61.0))})
+                                   pair_models={"grain_base": types.SimpleNamespace(table=(base,))})
     return types.SimpleNamespace(config=config, driver=Sine(frequency=15.0, rms_velocity=0.54), dt=1e-7,
                                  step_count=10_000_000, measure_start=0.0, base_area=math.pi * 9e-3**2,
                                  base_log=BaseContactLog(2, 1e-7),
-                                 state=types.SimpleNamespace(velocity=np.zeros((2, 3)), angular_velocity=np.zeros((2, 3))),
+                                 state=types.SimpleNamespace(velocity=np.zeros((2, 3)), angular_velocity=np.zeros((2, 3)),
+                                                             species=np.zeros(8, dtype=int)),
                                  stepper=types.SimpleNamespace(base_velocity=0.0))
 
 

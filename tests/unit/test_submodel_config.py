@@ -34,7 +34,7 @@ def test_frictionless_configs_are_unchanged():
     config = load_config(PAPER)
     assert all(contact.friction == ContactFriction() and not contact.friction.active
                for contact in config.contacts.values())
-    assert not config.rotating and config.grains.inertia_factor == 0.4
+    assert not config.rotating and config.grains.species[0].inertia_factor == 0.4
     data = config.to_dict()
     assert "inertia_factor" not in data["grains"]
     assert not any({"tangential", "rolling"} & set(contact) for contact in data["contacts"].values())
@@ -64,7 +64,7 @@ def test_sub_models_parse_and_round_trip(tmp_path):
 def test_null_sub_model_is_absent_and_inertia_factor_is_kept_when_set():
     assert load_config(PAPER, ["contacts.grain_base.tangential=null"]) == load_config(PAPER)
     config = load_config(PAPER, ["grains.inertia_factor=0.5"])
-    assert config.grains.inertia_factor == 0.5 and config.grains.inertia == pytest.approx(0.5 * PAPER_MASS * 2.3e-3**2)
+    assert config.grains.species[0].inertia_factor == 0.5
     assert config.to_dict()["grains"]["inertia_factor"] == 0.5  # not the default: recorded (and reloadable)
 
 

@@ -5,8 +5,9 @@ shared geometry of ``granflow.kernels.contact_geometry``, compiled by numba) and
 the order of ``FRAGMENTS``, into one generated module per combination of laws:
 
 - ``pair_search.py``: the cell-list build of the Verlet pair list and its rebuild test;
-- ``friction.py``: friction at the side wall and the base, the dissipation split and the
-  release of the histories of contacts that ended (compiled out of kernels without sub-models);
+- ``friction.py``: friction at the side wall and the base, the dissipation split, the release
+  of the histories of contacts that ended and the angular accelerations (compiled out of kernels
+  without sub-models);
 - ``contact_forces.py``: one force evaluation (pairs, side wall, base, gravity, torques) with the
   grain–base episode log and the per-replica accumulators;
 - ``stepping.py``: the entry points: ``evaluate`` (one force evaluation) and the fused step

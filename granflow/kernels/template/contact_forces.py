@@ -1,7 +1,7 @@
 # Kernel fragment (see granflow/kernels/template/__init__.py): one force evaluation.
 
 
-@njit(cache=True, error_model="numpy", inline=INLINE_FORCES, _nrt=False)
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, scratch, totals, log):
     """Accelerations (m/s², flat 3N) at time t of the grains at ``grains.position`` moving at
     ``v`` (flat 3N, m/s), with the base at ``base_z`` (m) moving at ``base_u`` (m/s), into
@@ -17,7 +17,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
     out, per_replica = totals.out, totals.per_replica
-    pg, pw, pb = laws.grain_grain, laws.grain_wall, laws.grain_base
+    species, kinds = grains.species, constants.species
+    pg, pw, pb = laws.grain_grain[0], laws.grain_wall[0], laws.grain_base[0]  # one species: the only rows
     n = radius.shape[0]
     spin, dt = 3 * n, constants.dt  # spin: where the angular velocities start in v
     worst = 0.0
@@ -35,7 +36,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         reach = radius[i] + radius[j]
         if dist2 >= reach * reach * TOUCH_MARGIN:  # surely apart: skip the sqrt
             if GG_FRICTION:
-                release(pairs.history, p, per_replica, replica[i], 0, dt)
+                release(pairs.history, pairs.held, p, per_replica, replica[i], 0, dt)
             continue
         dist = math.sqrt(dist2)
         overlap = reach - dist
@@ -43,20 +44,25 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             n0, n1, n2 = d0 / dist, d1 / dist, d2 / dist
             rate = -((v[3 * i] - v[3 * j]) * n0 + (v[3 * i + 1] - v[3 * j + 1]) * n1
                      + (v[3 * i + 2] - v[3 * j + 2]) * n2)
-            f = GG_FORCE(overlap, rate, pg)
+            k = species[i] * kinds + species[j]  # the species pair's row of the parameter tables
+            if kinds > 1:
+                pg = laws.grain_grain[k]
+            ri, rj = radius[i], radius[j]
+            r_eff, m_eff = ri * rj / (ri + rj), 1.0 / (grains.inverse_mass[i] + grains.inverse_mass[j])
+            f = GG_FORCE(overlap, rate, pg, r_eff, m_eff)
             r = replica[i]
-            per_replica[r, POWER] += damping_power(f, GG_FORCE(overlap, 0.0, pg), rate)
-            per_replica[r, ELASTIC] += GG_ENERGY(overlap, pg)
+            per_replica[r, POWER] += damping_power(f, GG_FORCE(overlap, 0.0, pg, r_eff, m_eff), rate)
+            per_replica[r, ELASTIC] += GG_ENERGY(overlap, pg, r_eff, m_eff)
             f0, f1, f2 = f * n0, f * n1, f * n2
             if GG_FRICTION:
-                a, b, ri, rj = 3 * i, 3 * j, radius[i], radius[j]
+                a, b = 3 * i, 3 * j
                 motion = ((v[a] - v[b], v[a + 1] - v[b + 1], v[a + 2] - v[b + 2]),
                           (v[spin + a], v[spin + a + 1], v[spin + a + 2]), (v[spin + b], v[spin + b + 1], v[spin + b + 2]))
-                sizes = (ri, rj, ri - 0.5 * overlap, rj - 0.5 * overlap, ri * rj / (ri + rj),
-                         1.0 / (grains.inverse_mass[i] + grains.inverse_mass[j]), overlap)
-                ft, ti, tj, losses, energy = GG_CONTACT(laws.grain_grain_sliders, pairs.history, p, (n0, n1, n2), motion,
-                                                        sizes, f, dt)
+                sizes = (ri, rj, ri - 0.5 * overlap, rj - 0.5 * overlap, r_eff, m_eff, overlap)
+                sliders = (laws.grain_grain_sliders[0][k], laws.grain_grain_sliders[1][k])
+                ft, ti, tj, losses, energy = GG_CONTACT(sliders, pairs.history, p, (n0, n1, n2), motion, sizes, f, dt)
                 account_friction(per_replica, r, 0, losses, energy)
+                pairs.held[p] = 1
                 f0, f1, f2 = f0 + ft[0], f1 + ft[1], f2 + ft[2]
                 for k in range(3):
                     torque[a + k] += ti[k]
@@ -71,7 +77,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             if ratio > worst:
                 worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 0.0, i, j
         elif GG_FRICTION:
-            release(pairs.history, p, per_replica, replica[i], 0, dt)
+            release(pairs.history, pairs.held, p, per_replica, replica[i], 0, dt)
     for r in range(per_replica.shape[0]):  # grain–grain normal damping: what the pairs dissipated but by friction
         per_replica[r, POWER_SPLIT] = per_replica[r, POWER] - per_replica[r, POWER_SPLIT + 1] \
             - per_replica[r, POWER_SPLIT + 2]
@@ -83,7 +89,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         below, _ = base_contact(base_z, base_u, radius[i], x[3 * i + 2], v[3 * i + 2])
         near[i] = (rho2 > wall_reach2[i]) | (below > 0.0) | (touching[i] != 0)
         if SURFACE_FRICTION:  # a grain whose wall or base history must be released
-            near[i] = near[i] | holds(grains.wall_history, i) | holds(grains.base_history, i)
+            near[i] = near[i] | (grains.wall_held[i] != 0) | (grains.base_held[i] != 0)
     for i in range(n):
         if not near[i]:
             continue
@@ -95,39 +101,49 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
                                                       constants.cell_radius)
             if overlap > 0.0:
                 touches_wall = True
-                f = GW_FORCE(overlap, rate, pw)
-                loss = damping_power(f, GW_FORCE(overlap, 0.0, pw), rate)
+                if kinds > 1:
+                    pw = laws.grain_wall[species[i]]
+                r_eff, m_eff = radius[i], 1.0 / grains.inverse_mass[i]
+                f = GW_FORCE(overlap, rate, pw, r_eff, m_eff)
+                loss = damping_power(f, GW_FORCE(overlap, 0.0, pw, r_eff, m_eff), rate)
                 per_replica[r, POWER] += loss
                 per_replica[r, POWER_SPLIT + 3] += loss
-                per_replica[r, ELASTIC] += GW_ENERGY(overlap, pw)
+                per_replica[r, ELASTIC] += GW_ENERGY(overlap, pw, r_eff, m_eff)
                 plus[3 * i] -= f * o0
                 plus[3 * i + 1] -= f * o1
                 if GW_FRICTION:
                     normal = (-o0, -o1, 0.0)
                     motion, sizes = surface_motion(grains, v, i, (v[3 * i], v[3 * i + 1], v[3 * i + 2]), overlap)
-                    surface_friction(GW_CONTACT(laws.grain_wall_sliders, grains.wall_history, i, normal, motion,
+                    sliders = (laws.grain_wall_sliders[0][species[i]], laws.grain_wall_sliders[1][species[i]])
+                    surface_friction(GW_CONTACT(sliders, grains.wall_history, i, normal, motion,
                                                 sizes, f, dt), i, scratch, (per_replica, grains.replica[i], 1))
+                    grains.wall_held[i] = 1
                 ratio = overlap / radius[i]
                 if ratio > worst:
                     worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 1.0, i, -1
         if GW_FRICTION and not touches_wall:
-            release(grains.wall_history, i, per_replica, r, 1, dt)
+            release(grains.wall_history, grains.wall_held, i, per_replica, r, 1, dt)
         if constants.base:
             overlap, rate = base_contact(base_z, base_u, radius[i], x[3 * i + 2], v[3 * i + 2])
             if overlap > 0.0:
-                f = GB_FORCE(overlap, rate, pb)
-                loss = damping_power(f, GB_FORCE(overlap, 0.0, pb), rate)
+                if kinds > 1:
+                    pb = laws.grain_base[species[i]]
+                r_eff, m_eff = radius[i], 1.0 / grains.inverse_mass[i]
+                f = GB_FORCE(overlap, rate, pb, r_eff, m_eff)
+                loss = damping_power(f, GB_FORCE(overlap, 0.0, pb, r_eff, m_eff), rate)
                 per_replica[r, POWER] += loss
                 per_replica[r, POWER_SPLIT + 6] += loss
-                per_replica[r, ELASTIC] += GB_ENERGY(overlap, pb)
+                per_replica[r, ELASTIC] += GB_ENERGY(overlap, pb, r_eff, m_eff)
                 per_replica[r, BASE_FORCE] += f
                 plus[3 * i + 2] += f
                 if GB_FRICTION:
                     normal = (0.0, 0.0, 1.0)
                     motion, sizes = surface_motion(grains, v, i, (v[3 * i], v[3 * i + 1], v[3 * i + 2] - base_u),
                                                    overlap)
-                    surface_friction(GB_CONTACT(laws.grain_base_sliders, grains.base_history, i, normal, motion,
+                    sliders = (laws.grain_base_sliders[0][species[i]], laws.grain_base_sliders[1][species[i]])
+                    surface_friction(GB_CONTACT(sliders, grains.base_history, i, normal, motion,
                                                 sizes, f, dt), i, scratch, (per_replica, grains.replica[i], 2))
+                    grains.base_held[i] = 1
                 ratio = overlap / radius[i]
                 if ratio > worst:
                     worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 2.0, i, -1
@@ -136,7 +152,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
                 if touching[i]:
                     log_end(log, i, t, v, n, base_u)
                 if GB_FRICTION:
-                    release(grains.base_history, i, per_replica, r, 2, dt)
+                    release(grains.base_history, grains.base_held, i, per_replica, r, 2, dt)
     inverse_mass, gravity = grains.inverse_mass, constants.gravity
     for i in range(n):  # the accelerations; plus and minus are zeroed for the next call
         for k in range(3):
@@ -144,10 +160,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             plus[3 * i + k] = 0.0
             minus[3 * i + k] = 0.0
         acceleration[3 * i + 2] -= gravity
-        if ROTATION:  # the angular accelerations follow the accelerations
-            for k in range(3):
-                acceleration[spin + 3 * i + k] = torque[3 * i + k] * grains.inverse_inertia[i]
-                torque[3 * i + k] = 0.0
+    if ROTATION:  # the angular accelerations follow the accelerations
+        angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
     out[OUT_WORST] = worst
 
 

@@ -2,9 +2,10 @@
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def build_pairs(x, replica, replicas, cutoff, first, second, cells):
-    """Sorted (i < j) pairs of one replica closer than ``cutoff`` (m), by a cell list; returns
-    the number of pairs, or −(number needed) when ``first``/``second`` are too small.
+def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells):
+    """Sorted (i < j) pairs of one replica closer than their reach r_i + r_j + ``skin`` (m), by a
+    cell list of cells at least ``cutoff`` (the largest pair's reach) wide; returns the number
+    of pairs, or −(number needed) when ``first``/``second`` are too small.
 
     ``cells`` is the search's ``CellList`` scratch; ``head`` bounds the number of cells, which
     are widened beyond ``cutoff`` when the grains spread over more (a cell list stays exact with
@@ -36,7 +37,6 @@ def build_pairs(x, replica, replicas, cutoff, first, second, cells):
         c = ((replica[i] * dims[0] + cell_of[3 * i]) * dims[1] + cell_of[3 * i + 1]) * dims[2] + cell_of[3 * i + 2]
         following[i] = head[c]
         head[c] = i
-    cutoff2 = cutoff * cutoff
     count = 0
     for i in range(n):
         found = 0
@@ -59,7 +59,8 @@ def build_pairs(x, replica, replicas, cutoff, first, second, cells):
                             for k in range(3):
                                 d = x[3 * i + k] - x[3 * j + k]
                                 d2 += d * d
-                            if d2 < cutoff2:
+                            reach = radius[i] + radius[j] + skin
+                            if d2 < reach * reach:
                                 m = found  # insertion sort: a grain has few partners
                                 while m > 0 and partners[m - 1] > j:
                                     partners[m] = partners[m - 1]
@@ -87,7 +88,7 @@ def moved_too_far(x, reference, axis_limit2):
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def refresh_pairs(x, far, replica, replicas, cutoff, pairs):
+def refresh_pairs(x, far, grains, replicas, constants, pairs):
     """Rebuild the ``PairList`` ``pairs`` if ``far`` (a grain moved too far since the last
     build) or none was built; returns False when its arrays are too small (``counts[0]`` then
     holds −(pairs found))."""
@@ -97,7 +98,8 @@ def refresh_pairs(x, far, replica, replicas, cutoff, pairs):
     kept = max(counts[0], 0)
     if GG_FRICTION:
         keep_pairs(pairs, kept)
-    found = build_pairs(x, replica, replicas, cutoff, pairs.first, pairs.second, pairs.cells)
+    found = build_pairs(x, grains.radius, constants.skin, grains.replica, replicas, constants.cutoff, pairs.first,
+                        pairs.second, pairs.cells)
     counts[0] = found
     if found < 0:
         return False
@@ -111,19 +113,21 @@ def refresh_pairs(x, far, replica, replicas, cutoff, pairs):
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def keep_pairs(pairs, count):
-    """Copy the first ``count`` pairs and their history rows into ``pairs.previous``."""
+    """Copy the first ``count`` pairs, their history rows and ``held`` flags into ``pairs.previous``."""
     previous = pairs.previous
     for p in range(count):
         previous.first[p] = pairs.first[p]
         previous.second[p] = pairs.second[p]
+        previous.held[p] = pairs.held[p]
         for c in range(pairs.history.shape[1]):
             previous.history[p, c] = pairs.history[p, c]
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def carry_history(pairs, kept, found):
-    """Give each of the ``found`` new pairs the history row it had among the ``kept`` previous
-    ones (zero for a new pair): both lists are sorted, so one merge pass finds them."""
+    """Give each of the ``found`` new pairs the history row and ``held`` flag it had among the
+    ``kept`` previous ones (zero for a new pair): both lists are sorted, so one merge pass finds
+    them."""
     previous = pairs.previous
     q = 0
     for p in range(found):
@@ -131,5 +135,6 @@ def carry_history(pairs, kept, found):
         while q < kept and (previous.first[q] < i or (previous.first[q] == i and previous.second[q] < j)):
             q += 1
         same = q < kept and previous.first[q] == i and previous.second[q] == j
+        pairs.held[p] = previous.held[q] if same else 0
         for c in range(pairs.history.shape[1]):
             pairs.history[p, c] = previous.history[q, c] if same else 0.0

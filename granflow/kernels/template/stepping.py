@@ -8,8 +8,8 @@ def evaluate(t, base_z, base_u, grains, acceleration, laws, constants, pairs, to
     refreshing the pair list as a step would; ``log`` is written to (give a scratch copy to keep
     it unchanged). Returns False when the pair arrays are too small."""
     x = grains.position
-    if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains.replica,
-                         totals.per_replica.shape[0], constants.cutoff, pairs):
+    if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains,
+                         totals.per_replica.shape[0], constants, pairs):
         return False
     forces(t, base_z, base_u, grains, grains.velocity, laws, constants, pairs, acceleration, scratch, totals, log)
     return True
@@ -22,6 +22,27 @@ def stop_early(totals, constants, log, n):
     return not totals.out[OUT_WORST] <= constants.max_overlap or log.count[0] > log.table.shape[0] - n
 
 
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def kick(v, a, v_pred, e, finish, dt):
+    """Element e of a velocity-Verlet pass: the previous step's closing half kick by ``finish``
+    (s; 0 at the first step), the predicted velocity v + dt a into ``v_pred`` (the force
+    evaluation's) and the opening half kick by dt/2 (s); returns the new velocity, which the
+    drift by dt uses."""
+    speed = v[e] + finish * a[e]
+    v_pred[e] = speed + dt * a[e]
+    speed += 0.5 * dt * a[e]
+    v[e] = speed
+    return speed
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def kick_drift(x, v, a, v_pred, finish, dt):
+    """``kick`` and the drift x += dt v on every element (the rotations). Not inlined: LLVM
+    vectorises this loop on its own, not split off the step loop's (0.7 µs of a 40-grain step)."""
+    for e in range(x.shape[0]):
+        x[e] = x[e] + dt * kick(v, a, v_pred, e, finish, dt)
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, totals, log, scratch):
     """Advance ``steps`` velocity-Verlet steps (see ``granflow.integrate.verlet``) from the
@@ -31,8 +52,8 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     overflow (``pairs.counts[0]`` < 0; cannot happen below the overlap bound) or ``stop_early``.
 
     Each step's closing half kick is applied in the same pass as the next step's opening kick
-    and drift (the same operations, in the same order, per element), and the displacement since
-    the last pair build is measured in that pass too.
+    and drift (``kick``: the same operations, in the same order, per element), and the
+    displacement since the last pair build is measured in that pass too.
     """
     x, v, a, v_pred, reference = grains.position, grains.velocity, acceleration, scratch.velocity, pairs.reference
     dt, axis_limit2 = constants.dt, constants.axis_limit2
@@ -45,21 +66,13 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
         far = 0
         for e in range(positions):
-            speed = v[e] + finish * a[e]
-            v_pred[e] = speed + dt * a[e]
-            speed += half * a[e]
-            v[e] = speed
-            position = x[e] + dt * speed
+            position = x[e] + dt * kick(v, a, v_pred, e, finish, dt)
             x[e] = position
             d = position - reference[e]
             far += d * d > axis_limit2  # as moved_too_far
-        for e in range(positions, m):  # the same kicks and drift, no pair-list test
-            speed = v[e] + finish * a[e]
-            v_pred[e] = speed + dt * a[e]
-            speed += half * a[e]
-            v[e] = speed
-            x[e] = x[e] + dt * speed
-        if not refresh_pairs(x, far > 0, grains.replica, replicas, constants.cutoff, pairs):
+        if ROTATION:  # the same kicks and drift, no pair-list test
+            kick_drift(x[positions:], v[positions:], a[positions:], v_pred[positions:], finish, dt)
+        if not refresh_pairs(x, far > 0, grains, replicas, constants, pairs):
             done = s
             break
         forces(motion.times[s], motion.position[s], motion.velocity[s], grains, v_pred, laws, constants, pairs, a,
@@ -94,8 +107,8 @@ def run_gear(steps, motion, grains, gear, laws, constants, pairs, totals, log, s
         for e in range(m):
             x[e] = scaled[0, e]
             velocity[e] = scaled[1, e] / dt
-        if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains.replica, replicas,
-                             constants.cutoff, pairs):
+        if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains, replicas,
+                             constants, pairs):
             return s
         forces(motion.times[s], motion.position[s], motion.velocity[s], grains, velocity, laws, constants, pairs, a,
                scratch, totals, log)
