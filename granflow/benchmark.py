@@ -11,6 +11,7 @@ import statistics
 import time
 
 from granflow.config import load_config
+from granflow.errors import InputError
 from granflow.simulation import Simulation
 
 PAPER_GRAINS = 40
@@ -20,17 +21,20 @@ def bed_simulation(config_path, grains, overrides=(), radius_ratio=None):
     """A Simulation of the (one-species) config with ``grains`` grains in a cell widened to the
     same loading; bidisperse with ``radius_ratio`` (module docstring)."""
     config = load_config(config_path, overrides)
+    if len(config.grains.species) != 1:
+        raise InputError(f"--config: {config_path} has {len(config.grains.species)} species; the benchmark widens "
+                         "a one-species bed (and --radius-ratio makes a bidisperse bed of it)")
     if radius_ratio is None:
         radius = config.cell.radius * math.sqrt(grains / PAPER_GRAINS)
         return Simulation(load_config(config_path, [*overrides, f"grains.count={grains}", f"cell.radius={radius!r}"]))
     small = config.grains.species[0]
     large = round(grains / (1.0 + radius_ratio**3))  # equal volumes of the two species
     volume = (grains - large) + large * radius_ratio**3  # in small-grain volumes
-    radius = config.cell.radius * math.sqrt(volume / PAPER_GRAINS)
-    species = (f"[{{name: small, count: {grains - large}, radius: {small.radius!r}, mass: {small.mass!r}}}, "
-               f"{{name: large, count: {large}, radius: {small.radius * radius_ratio!r}, "
-               f"mass: {small.mass * radius_ratio**3!r}}}]")
-    return Simulation(load_config(config_path, [*overrides, f"grains={species}", f"cell.radius={radius!r}"]))
+    cell_radius = config.cell.radius * math.sqrt(volume / PAPER_GRAINS)
+    radius, mass = small.reference_radius, small.reference_mass
+    species = (f"[{{name: small, count: {grains - large}, radius: {radius!r}, mass: {mass!r}}}, "
+               f"{{name: large, count: {large}, radius: {radius * radius_ratio!r}, mass: {mass * radius_ratio**3!r}}}]")
+    return Simulation(load_config(config_path, [*overrides, f"grains={species}", f"cell.radius={cell_radius!r}"]))
 
 
 def step_cost(simulation, steps, repeats, started=False):

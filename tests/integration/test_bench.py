@@ -21,3 +21,25 @@ def test_bench_prints_a_row_per_size_and_replica_count(capsys):
 def test_bench_rejects_a_bad_replica_count(capsys):
     assert main(["bench", "--replicas", "0"]) == 2
     assert "--replicas: expected positive integers" in capsys.readouterr().err
+
+
+def test_a_bidisperse_bed_mixes_equal_volumes_in_a_cell_of_the_same_loading():
+    from granflow.benchmark import bed_simulation
+
+    simulation = bed_simulation("configs/sheikh2015.yaml", 1000, ["run.backend=numpy"], radius_ratio=2.0)
+    small, large = simulation.config.grains.species
+    assert (small.count, large.count) == (889, 111) and large.radius == 2 * small.radius
+    assert large.mass == 8 * small.mass
+    assert simulation.config.cell.radius**2 == pytest.approx(9.0e-3**2 * (889 + 8 * 111) / 40, rel=1e-12)
+
+
+@pytest.mark.parametrize("extra", [[], ["--radius-ratio", "2"]])
+def test_bench_rejects_a_bed_of_several_species(capsys, extra):
+    assert main(["bench", "--config", "configs/brazil_nut.yaml", "--sizes", "40", *extra]) == 2
+    err = capsys.readouterr().err
+    assert "configs/brazil_nut.yaml has 2 species" in err and err.count("\n") == 1
+
+
+def test_bench_rejects_a_radius_ratio_below_one(capsys):
+    assert main(["bench", "--radius-ratio", "0.5"]) == 2
+    assert "--radius-ratio: must be a number >= 1" in capsys.readouterr().err

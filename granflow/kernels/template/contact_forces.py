@@ -94,6 +94,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         if not near[i]:
             continue
         r = replica[i]
+        r_eff, m_eff = radius[i], 1.0 / grains.inverse_mass[i]  # against a wall or the base: the grain's own
         rho2 = x[3 * i] * x[3 * i] + x[3 * i + 1] * x[3 * i + 1]
         touches_wall = False
         if rho2 > wall_reach2[i]:
@@ -103,7 +104,6 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
                 touches_wall = True
                 if kinds > 1:
                     pw = laws.grain_wall[species[i]]
-                r_eff, m_eff = radius[i], 1.0 / grains.inverse_mass[i]
                 f = GW_FORCE(overlap, rate, pw, r_eff, m_eff)
                 loss = damping_power(f, GW_FORCE(overlap, 0.0, pw, r_eff, m_eff), rate)
                 per_replica[r, POWER] += loss
@@ -128,7 +128,6 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             if overlap > 0.0:
                 if kinds > 1:
                     pb = laws.grain_base[species[i]]
-                r_eff, m_eff = radius[i], 1.0 / grains.inverse_mass[i]
                 f = GB_FORCE(overlap, rate, pb, r_eff, m_eff)
                 loss = damping_power(f, GB_FORCE(overlap, 0.0, pb, r_eff, m_eff), rate)
                 per_replica[r, POWER] += loss
