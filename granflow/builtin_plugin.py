@@ -39,6 +39,13 @@ def granflow_drivers():
 
 
 @hookimpl
+def granflow_cells():
+    from granflow.cells import BUILTIN_CELLS
+
+    return BUILTIN_CELLS
+
+
+@hookimpl
 def granflow_diagnostics():
     from granflow.diagnostics import BUILTIN_DIAGNOSTICS
 

@@ -1,52 +1,59 @@
-"""The cell (cylindrical side wall, flat base, open top), grain insertion and pair search."""
+"""Grain insertion into the cell, and the pair search (the numpy reference's Verlet list)."""
 import math
 
 import attrs
 import numpy as np
 
+from granflow.cells.base import check_lid_fits
 from granflow.errors import ConfigError
+from granflow.kernels.contact_geometry import minimum_image
 
 _INSERTION_ATTEMPTS = 2000
 
 
-def initial_bed(config, floor, seed):
-    """The bed a run with ``seed`` starts from above ``floor`` (m): positions (m) and velocities
-    (m/s), (N, 3) each, then radii (m), masses (kg) and species indices, (N,) each. Radii are
-    drawn first (``config.grains.draw``), then the grains inserted, then their velocities drawn
-    (Gaussian components of RMS speed ``initial_speed`` per species), all from one generator."""
+def initial_bed(config, stroke, seed):
+    """The bed a run with ``seed`` starts from, for a base rising to ``stroke`` (m): positions (m)
+    and velocities (m/s), (N, 3) each, then radii (m), masses (kg) and species indices, (N,) each.
+    Radii are drawn first (``config.grains.draw``), then the grains inserted into the cell above
+    the top of the base's stroke, then their velocities drawn (Gaussian components of RMS speed
+    ``initial_speed`` per species), all from one generator."""
     grains, cell, rng = config.grains, config.cell, np.random.default_rng(seed)
     radius, mass, species = grains.draw(rng)
-    if cell.side_wall and radius.max() > cell.radius:
-        raise ConfigError(grains.key(int(species[np.argmax(radius)]), "radius"),
-                          f"a grain of radius {radius.max():g} m does not fit in the cell (radius {cell.radius} m)")
-    position = insert_grains(radius, cell.radius, floor, grains.packing, rng)
+    cell.check(float(radius.max()), 2.0 * float(radius.max()) + config.run.skin * float(radius.min()),
+               grains.key(int(species[np.argmax(radius)]), "radius"))
+    position = insert_grains(radius, cell, stroke, grains.packing, rng)
     scale = grains.per_grain("initial_speed")[:, None] / math.sqrt(3.0)
     return position, rng.normal(scale=scale, size=(grains.count, 3)), radius, mass, species
 
 
-def insert_grains(radius, cell_radius, floor, packing, rng):
+def insert_grains(radius, cell, stroke, packing, rng):
     """Random non-overlapping centres (m), shape (N, 3), for grains of radii ``radius`` (m, (N,))
-    in a column above ``floor`` (m).
+    in ``cell`` (a ``granflow.cells.Cell``) above the top ``stroke`` (m) of the base's stroke.
 
-    The column has the height at which the grains fill a solid fraction ``packing`` of a cylinder
-    of radius ``cell_radius − r_max``; a grain of radius r is placed within ``cell_radius − r``
-    of the axis. Grains are placed one at a time, largest first, by rejection sampling from
-    ``rng`` (a numpy Generator), so the same seed gives the same bed. Placed grains are binned
-    in cubes of side 2 r_max, so a candidate is tested against its 27 neighbouring cubes only
-    (O(N) insertion for a bounded size ratio).
+    In an open cell the grains are inserted into a column of ``cell.column_height`` (at solid
+    fraction ``packing``); under a lid, into the whole space below it, and in a cell without a
+    floor, into the whole box (``cell.insertion_height``). Grains are placed one at a time, largest first,
+    by rejection sampling from ``rng`` (a numpy Generator), so the same seed gives the same bed.
+    Placed grains are binned in cubes of side 2 r_max, so a candidate is tested against its 27
+    neighbouring cubes only (O(N) insertion for a bounded size ratio).
     """
     count, largest = len(radius), float(radius.max())
+    _, draw = cell.lateral(largest)
     sizes, counts = np.unique(radius, return_counts=True)
     volume = sum(int(n) * (4.0 / 3.0) * float(r) ** 3 for r, n in zip(sizes, counts))
-    height = volume / ((cell_radius - largest) ** 2 * packing)
+    floor = stroke  # (0 for a cell without a base: its driver is static)
+    top, fill = cell.insertion_height(floor, stroke)
+    if cell.lid is not None:
+        check_lid_fits(cell, volume, largest, floor, stroke)
+    height = top - floor - 2.0 * largest if fill else cell.column_height(volume, largest, packing)
     side = 2.0 * largest
     placed = np.empty((count, 3))
     bins = {}
     for placed_so_far, n in enumerate(np.argsort(-radius, kind="stable")):
         r = float(radius[n])
         for _ in range(_INSERTION_ATTEMPTS):
-            rho, angle = (cell_radius - r) * np.sqrt(rng.random()), 2.0 * np.pi * rng.random()
-            candidate = (rho * np.cos(angle), rho * np.sin(angle), floor + r + height * rng.random())
+            x, y = draw(r, rng)
+            candidate = (x, y, floor + r + height * rng.random())
             key = tuple(int(np.floor(c / side)) for c in candidate)
             if all(_clear(placed, radius, bins.get((key[0] + a, key[1] + b, key[2] + c), ()), candidate, r)
                    for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)):
@@ -85,6 +92,11 @@ class NeighbourList:
     builds: int = 0
     radius: np.ndarray = None
     """The grains' radii (m) when they differ (each pair then keeps its own reach); None: all 2 r."""
+    periods: tuple = (0.0, 0.0, 0.0)
+    """The cell's period along x, y, z (m; 0: not periodic): pairs are then found between nearest
+    images (``granflow.kernels.contact_geometry.minimum_image``)."""
+    origin: tuple = (0.0, 0.0, 0.0)
+    """The low corner of the periodic box (m)."""
 
     def pairs(self, position):
         """(first, second) index arrays of candidate pairs for these positions."""
@@ -97,6 +109,25 @@ class NeighbourList:
         """The squared displacement along one axis (m²) beyond which the list is rebuilt."""
         return (0.5 * self.skin) ** 2 / 3.0
 
+    def displacement(self, position, first, second):
+        """x_first − x_second (m, (P, 3)), between nearest images along the periodic axes."""
+        d = position[first] - position[second]
+        for k, period in enumerate(self.periods):
+            if period > 0.0:
+                d[:, k] = minimum_image(d[:, k], period)
+        return d
+
+    def _wrapped(self, position):
+        """Positions shifted by whole periods into the periodic box [origin, origin + period)
+        along its periodic axes (the tree's domain)."""
+        wrapped = position.copy()
+        for k, period in enumerate(self.periods):
+            if period > 0.0:
+                u = position[:, k] - self.origin[k]
+                u = u - period * np.floor(u / period)
+                wrapped[:, k] = np.where(u >= period, u - period, u)
+        return wrapped
+
     def _moved_too_far(self, position):
         moved = position - self.reference
         return (moved * moved).max() > self.axis_limit2
@@ -105,12 +136,16 @@ class NeighbourList:
         from scipy.spatial import cKDTree  # imported on use: the compiled backend never needs it
 
         size = self.group_size or len(position)
-        pairs = np.concatenate([start + cKDTree(position[start:start + size]).query_pairs(
+        periodic = any(self.periods)
+        searched = self._wrapped(position) if periodic else position
+        boxsize = self.periods if periodic else None
+        pairs = np.concatenate([start + cKDTree(searched[start:start + size], boxsize=boxsize).query_pairs(
             self.reach + self.skin, output_type="ndarray").reshape(-1, 2) for start in range(0, len(position), size)])
         pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]  # a fixed order: reproducible sums
-        if self.radius is not None:
-            d = position[pairs[:, 0]] - position[pairs[:, 1]]
-            reach = self.radius[pairs[:, 0]] + self.radius[pairs[:, 1]] + self.skin
+        if self.radius is not None or periodic:
+            d = self.displacement(position, pairs[:, 0], pairs[:, 1])
+            radius = self.radius if self.radius is not None else np.full(len(position), 0.5 * self.reach)
+            reach = radius[pairs[:, 0]] + radius[pairs[:, 1]] + self.skin
             pairs = pairs[np.einsum("ij,ij->i", d, d) < reach * reach]  # the compiled search's test
         self.first, self.second = pairs[:, 0].copy(), pairs[:, 1].copy()
         self.reference = position.copy()

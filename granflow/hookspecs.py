@@ -38,6 +38,13 @@ def granflow_drivers():
 
 
 @hookspec
+def granflow_cells():
+    """Return Cell subclasses (granflow.cells.Cell): the cells a config takes as
+    ``cell: {type: <name>, <parameters>}`` (walls built of wall primitives, periodic axes, a base
+    and a lid)."""
+
+
+@hookspec
 def granflow_diagnostics():
     """Return Diagnostic subclasses (granflow.diagnostics.Diagnostic)."""
 

@@ -23,6 +23,7 @@ KINDS = {
     "rolling_model": ("granflow_rolling_models", "granflow.contact:RollingModel", "rolling model"),
     "integrator": ("granflow_integrators", "granflow.integrate:Integrator", "integrator"),
     "driver": ("granflow_drivers", "granflow.drive:Driver", "driver"),
+    "cell": ("granflow_cells", "granflow.cells:Cell", "cell"),
     "diagnostic": ("granflow_diagnostics", "granflow.diagnostics:Diagnostic", "diagnostic"),
     "writer": ("granflow_writers", "granflow.io:Writer", "writer"),
 }

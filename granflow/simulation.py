@@ -1,13 +1,11 @@
 """The run loop: a config composed into a state, a force kernel, an integrator and a writer."""
-import math
-import sys
-
 import attrs
 import numpy as np
 
 from granflow.energy_balance import balance_variables, dissipation_variables, warn_if_unbalanced
 from granflow.errors import ConfigError, InputError, NumericalError
 from granflow.geometry import NeighbourList, initial_bed
+from granflow.progress import progress_bar
 from granflow.io.checkpoint import first_difference, remove_checkpoint, resume_state, write_checkpoint
 from granflow.kernels import make_stepper
 from granflow.kernels.base_contacts import BaseContactLog
@@ -39,7 +37,8 @@ class IntervalRecord:
     Σ F_z u_b dt over the interval's steps; ``dissipated`` (J) the work of all contact damping;
     ``energy`` (J) the bed's kinetic, potential and elastic energy at its end; ``steps`` the
     number of time steps; ``episodes`` the grain–base contact episodes that ended
-    in it (see ``granflow.kernels.base_contacts``); ``state`` the ParticleState at its end.
+    in it (see ``granflow.kernels.base_contacts``); ``state`` the ParticleState at its end;
+    ``lid_work`` (J) the work of a lid that moves with the base (0 for a fixed lid or none).
     """
 
     start: float
@@ -50,6 +49,7 @@ class IntervalRecord:
     steps: int
     episodes: dict
     state: object
+    lid_work: float = 0.0
 
 
 @attrs.frozen
@@ -116,15 +116,20 @@ class Simulation:
         inertia = factor * mass * radius**2 if config.rotating else None
         self.state = ParticleState(np.concatenate([bed[0] for bed in beds]), np.concatenate([bed[1] for bed in beds]),
                                    radius, mass, inertia=inertia, species=np.concatenate([bed[4] for bed in beds]))
+        self.walls = config.cell.walls(self.driver.stroke)
+        """The cell's walls (``granflow.cells.Wall``), in the order both backends evaluate them."""
         self.forces = ContactForces(
             radius=self.state.radius, mass=self.state.mass,
-            **{pair: PairLaw.of(models.default.law, [entry.contact.law for entry in models.table])
-               for pair, models in config.pair_models.items()},
-            driver=self.driver, cell_radius=config.cell.radius, side_wall=config.cell.side_wall,
-            base=config.cell.base, gravity=config.run.gravity, replica_of=self.replica_of, replicas=self.replicas,
+            **{pair: PairLaw.of(config.pair_models[pair].default.law,
+                                [entry.contact.law for entry in config.pair_models[pair].table])
+               for pair in config.pair_types},
+            driver=self.driver, walls=self.walls, gravity=config.run.gravity, replica_of=self.replica_of,
+            replicas=self.replicas,
             neighbours=NeighbourList(2.0 * radius.max(), config.run.skin * radius.min(), group_size=grains.count,
-                                     radius=radius if radius.min() < radius.max() else None),
-            friction={pair: [entry.contact.friction for entry in models.table] for pair, models in config.pair_models.items()},
+                                     radius=radius if radius.min() < radius.max() else None,
+                                     periods=config.cell.periods, origin=config.cell.origin),
+            friction={pair: [entry.contact.friction for entry in config.pair_models[pair].table]
+                      for pair in config.pair_types},
             species=self.state.species, species_count=len(grains.species), inertia=inertia, dt=self.dt)
         self.step_count = 0
         self.checkpoint_step = 0
@@ -132,6 +137,8 @@ class Simulation:
         self.measure_start = 0.0
         self.energy_start = None
         self.base_work = np.zeros(self.replicas)
+        self.lid_work = np.zeros(self.replicas)
+        """J per replica: the work of a lid that moves with the base (zero for a fixed lid or none)."""
         self.dissipated = np.zeros(self.replicas)
         self.losses = np.zeros((self.replicas, len(PAIR_TYPES), len(MECHANISMS)))
         self.base_log = BaseContactLog(self.state.count, self.dt)
@@ -139,8 +146,13 @@ class Simulation:
 
     @property
     def base_area(self):
-        """π R², m² (the base area the heat flux is normalised by)."""
-        return math.pi * self.config.cell.radius**2
+        """The cell's base area, m² (the heat flux is normalised by it)."""
+        return self.config.cell.base_area
+
+    @property
+    def moving_lid(self):
+        """Whether the cell has a lid that moves with the base (and so works on the grains)."""
+        return any(wall.pair == "grain_lid" and wall.moves_with_base for wall in self.walls)
 
     def energies(self):
         """(kinetic, gravitational potential, elastic) energy in J per replica (each shape (R,))
@@ -177,7 +189,7 @@ class Simulation:
         else:
             writer.open(path, output_layout(self))
             remove_checkpoint(path)
-        bar = _progress_bar(plan.settle_steps + plan.intervals * plan.interval_steps, progress)
+        bar = progress_bar(plan.settle_steps + plan.intervals * plan.interval_steps, progress)
         bar.update(self.step_count)
         try:
             if not resume:
@@ -223,6 +235,7 @@ class Simulation:
         self.measure_start = self.step_count * self.dt
         self.energy_start = self.energies()
         self.base_work, self.dissipated = np.zeros(self.replicas), np.zeros(self.replicas)
+        self.lid_work = np.zeros(self.replicas)
         self.losses = np.zeros_like(self.losses)
         self.base_log.drain()  # episodes that ended while settling are not measured
         for diagnostic in self._all_diagnostics():
@@ -249,7 +262,7 @@ class Simulation:
                 "integrator": self.integrator.history(),
                 "stepper": self.stepper.checkpoint(), "base_log": self.base_log.checkpoint(),
                 "accumulators": (self.base_work.copy(), self.dissipated.copy(), self.measure_start, self.energy_start,
-                                 self.intervals_done, self.losses.copy()),
+                                 self.intervals_done, self.losses.copy(), self.lid_work.copy()),
                 "diagnostics": [diagnostic.checkpoint() for diagnostic in self._all_diagnostics()]}
 
     def _restore(self, saved):
@@ -267,7 +280,7 @@ class Simulation:
         self.stepper.restore(saved["stepper"])
         self.base_log.restore(saved["base_log"])
         (self.base_work, self.dissipated, self.measure_start, self.energy_start, self.intervals_done,
-         self.losses) = saved["accumulators"]
+         self.losses, self.lid_work) = saved["accumulators"]
         if self.intervals_done is not None:
             for diagnostic, state in zip(self._all_diagnostics(), saved["diagnostics"]):
                 diagnostic.begin(self)
@@ -276,11 +289,12 @@ class Simulation:
     def _measure_interval(self, steps):
         """Advance one output interval; one IntervalRecord per replica (its grains numbered 0..N−1)."""
         start, work, dissipated = self.step_count * self.dt, self.base_work.copy(), self.dissipated.copy()
+        lid_work = self.lid_work.copy()
         self.advance(steps)
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
         end, s = self.step_count * self.dt, self.state
-        work, dissipated = self.base_work - work, self.dissipated - dissipated
+        work, dissipated, lid_work = self.base_work - work, self.dissipated - dissipated, self.lid_work - lid_work
         energy, episodes = sum(self.energies()), self.base_log.drain()
         replica_of_episode = self.replica_of[episodes["grain"]]
         records = []
@@ -291,7 +305,7 @@ class Simulation:
                                   s.angular_velocity[grains], None if s.inertia is None else s.inertia[grains],
                                   s.species[grains])
             records.append(IntervalRecord(start, end, float(work[r]), float(dissipated[r]), float(energy[r]), steps,
-                                          own, state))
+                                          own, state, float(lid_work[r])))
         return records
 
     def start_integrator(self):
@@ -316,12 +330,17 @@ class Simulation:
 
     def _frame(self):
         kinetic, potential, elastic = self.energies()
-        frame = {"time": self.step_count * self.dt, "position": self.state.position, "velocity": self.state.velocity,
+        position, image = self.config.cell.wrap(self.state.position)
+        frame = {"time": self.step_count * self.dt, "position": position, "velocity": self.state.velocity,
                  "base_position": self.stepper.base_position, "base_velocity": self.stepper.base_velocity,
                  "kinetic_energy": kinetic, "potential_energy": potential, "elastic_energy": elastic,
                  "base_work": self.base_work, "dissipated_energy": self.dissipated}
         if self.state.rotating:
             frame["angular_velocity"] = self.state.angular_velocity
+        if image is not None:
+            frame["image"] = image
+        if self.moving_lid:
+            frame["lid_work"] = self.lid_work
         return frame
 
     def _summary(self, measure_start, energy_start):
@@ -340,7 +359,8 @@ class Simulation:
             summary[name] = Variable(value, units, long_name)
         change = sum(self.energies()) - sum(energy_start)
         balances = [balance_variables(float(self.base_work[r]), float(self.dissipated[r]), change[r], duration,
-                                      self.base_area) for r in range(self.replicas)]
+                                      self.base_area, float(self.lid_work[r]) if self.moving_lid else None)
+                    for r in range(self.replicas)]
         for balance, losses in zip(balances, self.losses):
             balance.update(dissipation_variables(losses, self._mechanisms()))
         warn_if_unbalanced([balance["energy_balance_residual"].value for balance in balances])
@@ -360,29 +380,9 @@ class Simulation:
         resistance where it has those sub-models)."""
         return {pair: ("normal",) + tuple(kind for kind in ("tangential", "rolling")
                                           if getattr(contact.friction, kind) is not None)
-                for pair, contact in self.config.contacts.items()}
+                for pair, contact in self.config.contacts.items() if pair in self.config.pair_types}
 
 
 def _without_output_path(config_dict):
     """A resolved config minus ``output.path`` (a resumed run may be pointed at its file by -o)."""
     return {**config_dict, "output": {k: v for k, v in config_dict["output"].items() if k != "path"}}
-
-
-def _progress_bar(total, progress):
-    """A tqdm bar on a terminal (``progress=None``: when stderr is a TTY), else a no-op."""
-    enabled = sys.stderr.isatty() if progress is None else progress
-    if not enabled:
-        return _NoProgress()
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="step", unit_scale=True, smoothing=0.1, mininterval=0.5)
-
-
-class _NoProgress:
-    """The progress bar of a run that shows none (tqdm is not imported)."""
-
-    def update(self, steps):
-        pass
-
-    def close(self):
-        pass

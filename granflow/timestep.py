@@ -32,9 +32,9 @@ def _reference_velocity(config, contact):
 
 
 def species_pairs(config):
-    """(pair type, SpeciesPair) of every distinct species pair of every pair type (a grain–grain
-    pair once, not in both orders)."""
-    return [(pair, entry) for pair in PAIR_TYPES for entry in config.pair_models[pair].table
+    """(pair type, SpeciesPair) of every distinct species pair of every pair type of the run (a
+    grain–grain pair once, not in both orders)."""
+    return [(pair, entry) for pair in config.pair_types for entry in config.pair_models[pair].table
             if list(entry.species) == sorted(entry.species)]
 
 

@@ -6,7 +6,11 @@ from granflow.config.fields import boolean, choice, component, component_list, j
 from granflow.config.species import GrainsSection, grains_from_dict
 from granflow.errors import ConfigError
 
-PAIR_TYPES = ("grain_grain", "grain_wall", "grain_base")
+PAIR_TYPES = ("grain_grain", "grain_wall", "grain_base", "grain_lid")
+"""Every pair type: grain–grain, then a grain and each kind of surface of the cell
+(``granflow.cells.SURFACE_PAIR_TYPES``)."""
+DEFAULT_GRAVITY = 9.81
+"""m s-2, down: ``run.gravity`` when the config leaves it out, unless the cell is periodic in z."""
 
 
 @attrs.frozen
@@ -18,7 +22,8 @@ class RunSection:
     settle: float = number(0.0, doc="settling time before the measurement, s (not in the summaries)", minimum=0)
     dt: object = number("auto", doc="time step in s, or 'auto' (t_c/100 of the stiffest pair type)",
                         minimum=0, exclusive_minimum=True, keyword="auto")
-    gravity: float = number(9.81, doc="gravitational acceleration (down), m s-2", minimum=0)
+    gravity: float = number(None, doc="gravitational acceleration (down), m s-2 (default 9.81; 0 in a cell periodic "
+                                      "in z, which has no floor)", minimum=0, optional=True)
     backend: str = choice(("auto", "numba", "numpy"), "auto",
                           doc="step loop: numba (compiled), numpy (reference), auto (numba if installed)")
     max_overlap: float = number(0.05, doc="largest allowed overlap as a share of the contact's smaller grain radius",
@@ -27,15 +32,6 @@ class RunSection:
                          minimum=0, exclusive_minimum=True)
     replicas: int = number(1, doc="independent beds advanced together in one state (replica r: seed + r)",
                            integer=True, minimum=1)
-
-
-@attrs.frozen
-class CellSection:
-    """``cell``: a vertical cylinder with a moving flat base, a side wall and an open top."""
-
-    radius: float = number(doc="cylinder radius, m", minimum=0, exclusive_minimum=True)
-    side_wall: bool = boolean(True, doc="whether the cylindrical side wall exists")
-    base: bool = boolean(True, doc="whether the base exists (off: free grains)")
 
 
 @attrs.frozen
@@ -65,7 +61,7 @@ class Config:
     """A whole validated run configuration."""
 
     run: RunSection
-    cell: CellSection
+    cell: object
     grains: GrainsSection
     pair_models: dict
     driver: object
@@ -79,9 +75,16 @@ class Config:
         return {pair: models.default for pair, models in self.pair_models.items()}
 
     @property
+    def pair_types(self):
+        """The pair types of this run: grain_grain and those of the cell's walls, in ``PAIR_TYPES``
+        order (the config may give contacts for others; they are checked, not used)."""
+        present = self.cell.pair_types()
+        return tuple(pair for pair in PAIR_TYPES if pair == "grain_grain" or pair in present)
+
+    @property
     def rotating(self):
-        """Whether the grains rotate: some pair type has a tangential or rolling sub-model."""
-        return any(self.contacts[pair].friction.active for pair in PAIR_TYPES)
+        """Whether the grains rotate: some pair type of the run has a tangential or rolling sub-model."""
+        return any(self.contacts[pair].friction.active for pair in self.pair_types)
 
     def to_dict(self):
         """The resolved config as plain data (defaults filled; calibrated damping not included).
@@ -92,7 +95,7 @@ class Config:
 
         grains = self.grains.to_dict(with_inertia_factor=self.rotating or not self.grains.default_inertia)
         return {"run": unstructure(self.run), "cell": unstructure(self.cell), "grains": grains,
-                "contacts": {pair: self.pair_models[pair].to_dict() for pair in PAIR_TYPES},
+                "contacts": {pair: models.to_dict() for pair, models in self.pair_models.items()},
                 "integrator": unstructure(self.integrator), "driver": unstructure(self.driver),
                 "diagnostics": unstructure(self.diagnostics), "output": unstructure(self.output)}
 
@@ -102,11 +105,12 @@ class _TopLevel:
     """Key check and parsing of the generic sections; contacts need the grain mass first."""
 
     run: RunSection = section(RunSection, doc="run control", required=True)
-    cell: CellSection = section(CellSection, doc="the cell", required=True)
+    cell: object = attrs.field(metadata={"parse": lambda value, path, registry: _cell(value, path, registry),
+                                         "uses_registry": True, "doc": "the cell (granflow.cells; default type cylinder)"})
     grains: GrainsSection = attrs.field(metadata={"parse": grains_from_dict, "doc": "the grains: one species, or a "
                                                   "list of species (granflow.config.species)"})
     contacts: dict = attrs.field(metadata={"doc": "contact laws per pair type"})
-    driver: object = component("driver", doc="base motion")
+    driver: object = component("driver", default=None, doc="base motion (required when the cell has a base)")
     integrator: object = component("integrator", default=None, doc="time integrator")
     diagnostics: tuple = component_list("diagnostic", doc="diagnostics")
     output: OutputSection = section(OutputSection, doc="output")
@@ -121,40 +125,77 @@ def config_from_dict(data, registry=None):
         raise ConfigError("", f"the config must be a mapping of sections, got {type(data).__name__}")
     top = structure(_TopLevel, data, "", registry)
     integrator = top.integrator or build_component("integrator", {"type": "velocity_verlet"}, "integrator", registry)
-    contacts = _pair_models_from_dict(top.contacts, top.grains, registry)
-    config = Config(top.run, top.cell, top.grains, contacts, top.driver, integrator, top.diagnostics, top.output)
+    present = top.cell.pair_types()
+    contacts = _pair_models_from_dict(top.contacts, top.grains, present, registry)
+    driver, run = _driver_and_gravity(top, present, registry)
+    config = Config(run, top.cell, top.grains, contacts, driver, integrator, top.diagnostics, top.output)
     _check_consistency(config)
     return config
 
 
-def _pair_models_from_dict(data, grains, registry):
+def _cell(value, path, registry):
+    """The cell component of ``cell`` (a cylinder when its ``type`` is absent)."""
+    from granflow.config.fields import build_component
+
+    if isinstance(value, dict) and "type" not in value:
+        value = {"type": "cylinder", **value}
+    return build_component("cell", value, path, registry)
+
+
+def _driver_and_gravity(top, present, registry):
+    """The driver (a static base when the cell has none and the config gives no driver) and the
+    run section with its gravity resolved (``DEFAULT_GRAVITY``, 0 in a cell periodic in z)."""
+    from granflow.config.fields import build_component
+
+    driver = top.driver
+    if driver is None:
+        if "grain_base" in present:
+            raise ConfigError("driver", "missing (required: the cell has a base)")
+        driver = build_component("driver", {"type": "static"}, "driver", registry)
+    floorless = top.cell.periods[2] > 0.0
+    gravity = top.run.gravity
+    if gravity is None:
+        gravity = 0.0 if floorless else DEFAULT_GRAVITY
+    elif floorless and gravity != 0.0:
+        raise ConfigError("run.gravity", f"must be 0 in a cell periodic in z (it has no floor), got {gravity!r}")
+    return driver, attrs.evolve(top.run, gravity=gravity)
+
+
+def _pair_models_from_dict(data, grains, present, registry):
+    """{pair type: PairModels} of ``contacts``: grain_grain and the ``present`` surface pair types
+    are required, except grain_lid, which takes grain_wall's model when left out; a pair type the
+    cell does not have may be given (it is checked, not used)."""
     if not isinstance(data, dict):
         raise ConfigError("contacts", f"must be a mapping of pair types, got {type(data).__name__}")
     for key in data:
         if key not in PAIR_TYPES:
             raise ConfigError(join("contacts", key), f"unknown pair type (known: {', '.join(PAIR_TYPES)})")
+    data = dict(data)
+    if "grain_lid" in present and "grain_lid" not in data and "grain_wall" in data:
+        data["grain_lid"] = data["grain_wall"]
     models = {}
     for pair in PAIR_TYPES:
-        if pair not in data:
-            raise ConfigError(join("contacts", pair), "missing (required)")
-        models[pair] = pair_models_from_dict(data[pair], join("contacts", pair), pair, grains, registry)
+        if pair in data:
+            models[pair] = pair_models_from_dict(data[pair], join("contacts", pair), pair, grains, registry)
+        elif pair == "grain_grain" or pair in present:
+            why = "the cell has a lid; it defaults to contacts.grain_wall" if pair == "grain_lid" else "required"
+            raise ConfigError(join("contacts", pair), f"missing ({why})")
     return models
 
 
 def _check_consistency(config):
-    for index, species in enumerate(config.grains.species):
-        largest = species.largest_radius
-        if largest is not None and largest > config.cell.radius and config.cell.side_wall:
-            raise ConfigError(config.grains.key(index, "radius"), f"grains ({largest} m) do not fit in the cell "
-                                                                  f"(radius {config.cell.radius} m)")
+    bounds = [(species.largest_radius, k) for k, species in enumerate(config.grains.species)
+              if species.largest_radius is not None]
+    if bounds:  # the grains' radii are known (or bounded): do they fit? (checked again on the drawn radii)
+        largest, index = max(bounds)
+        config.cell.check(largest, 0.0, config.grains.key(index, "radius"))
     _check_fits(config.output.interval, "output.interval", config.run.duration, "run.duration")
     every = config.output.checkpoint_interval
     if every is not None and every < config.output.interval:
         raise ConfigError("output.checkpoint_interval", f"{every:g} s is shorter than output.interval = "
                                                         f"{config.output.interval:g} s (checkpoints follow frames)")
     if config.run.dt == "auto":
-        for pair in PAIR_TYPES:
-            models = config.pair_models[pair]
+        for pair, models in config.pair_models.items():
             for key, contact in [(None, models.default), *models.overrides.items()]:
                 if contact.reference_velocity is None:
                     path = join("contacts", pair) if key is None else join(join(join("contacts", pair), "species"), key)

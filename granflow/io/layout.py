@@ -13,7 +13,9 @@ def output_layout(simulation):
     grains do not rotate), ``species_index`` (each grain's species index) and ``species_names``
     (and, for a bed of several species, ``species``: each grain's species name, as the viewer
     writers take it from ``granflow.io.export.run_frames``),
-    ``replicas`` (count) and ``grain_replica`` (each grain's replica), ``attributes`` (global:
+    ``replicas`` (count) and ``grain_replica`` (each grain's replica), ``periodic`` (whether the
+    cell has periodic axes: frames then carry image counts) and ``moving_lid`` (whether a lid
+    moves with the base: frames then carry its work), ``attributes`` (global:
     text, and each calibrated pair type's damping — per species pair, in the order of
     ``granflow.config.contacts.PairModels.table``, when the bed has several species)."""
     config = simulation.config
@@ -29,6 +31,8 @@ def output_layout(simulation):
         **({"species": np.array(config.grains.names)[simulation.state.species]} if len(config.grains.names) > 1 else {}),
         "replicas": simulation.replicas,
         "grain_replica": simulation.replica_of,
+        "periodic": config.cell.periodic,
+        "moving_lid": simulation.moving_lid,
         "attributes": {
             "title": "granflow DEM run of a vibrated granular bed",
             "Conventions": "CF-1.8",

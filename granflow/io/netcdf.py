@@ -32,6 +32,17 @@ ROTATION_VARIABLES = {
 }
 """The frame variables of a run whose grains rotate (it has tangential or rolling sub-models)."""
 
+PERIODIC_VARIABLES = {
+    "image": (("time", "grain", "xyz"), "1", "periodic image count: the unwrapped position is position + image "
+                                             "times the cell's period along each periodic axis"),
+}
+"""The frame variables of a run in a periodic cell (``position`` is then wrapped into the box)."""
+
+LID_VARIABLES = {
+    "lid_work": (("time", "replica"), "J", "work done by the lid since the measurement started"),
+}
+"""The frame variables of a run whose lid moves with the base."""
+
 TIME_ATTRIBUTES = {
     "standard_name": "time",
     "axis": "T",
@@ -77,6 +88,10 @@ class NetcdfWriter(Writer):
                 _define(ds, name, dims, units, long_name)
             _define(ds, "grain_moment_of_inertia", ("grain",), "kg m2", "grain moment of inertia")[:] = \
                 layout["inertia"]
+        for wanted, variables, kind in ((layout.get("periodic"), PERIODIC_VARIABLES, "i4"),
+                                        (layout.get("moving_lid"), LID_VARIABLES, "f8")):
+            for name, (dims, units, long_name) in (variables.items() if wanted else ()):
+                _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name, kind)
         ds["time"].setncatts(TIME_ATTRIBUTES)
         _define(ds, "xyz", ("xyz",), "1", "Cartesian component (0: x, 1: y, 2: z up)", "i4")[:] = [0, 1, 2]
         _define(ds, "grain_radius", ("grain",), "m", "grain radius")[:] = layout["radius"]
@@ -111,7 +126,8 @@ class NetcdfWriter(Writer):
 
     def write_frame(self, frame):
         ds, k = self.dataset, self.frames
-        for name in (*FRAME_VARIABLES, *(name for name in ROTATION_VARIABLES if name in ds.variables)):
+        optional = (*ROTATION_VARIABLES, *PERIODIC_VARIABLES, *LID_VARIABLES)
+        for name in (*FRAME_VARIABLES, *(name for name in optional if name in ds.variables)):
             target = ds[name]
             target[k] = np.reshape(frame[name], target.shape[1:])  # one replica: (1,) -> scalar
         self.frames += 1

@@ -30,11 +30,12 @@ def _compiled_stepper(simulation):
     numba import), else numba's JIT kernel, from which the ahead-of-time module is then built (unless
     ``$GRANFLOW_AHEAD_OF_TIME`` is 0)."""
     from granflow.kernels import ahead_of_time
-    from granflow.kernels.numba_backend import NumbaStepper, kernel_source, load_kernels
+    from granflow.kernels.numba_backend import NumbaStepper, kernel_inputs, kernel_source, load_kernels
 
-    contacts = [simulation.config.contacts[pair] for pair in ("grain_grain", "grain_wall", "grain_base")]
+    config = simulation.config
+    contacts = [config.contacts[pair] for pair in config.pair_types]
     laws = [contact.law for contact in contacts]
-    source, digest = kernel_source([type(law) for law in laws], [contact.friction for contact in contacts])
+    source, digest = kernel_source(*kernel_inputs(config, simulation.walls))
     key = simulation.integrator.kernel
     compiled = ahead_of_time.load(digest, key)
     if compiled is not None:

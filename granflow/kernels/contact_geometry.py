@@ -1,17 +1,17 @@
-"""Contact geometry of the cell, written once for both backends.
+"""Contact geometry shared by both backends: the touch margin, periodic images, damping power.
 
 Each function is elementwise: the numpy reference calls it on arrays of contacts, the compiled
 kernel (``numba_backend`` compiles these very functions into it, as it does contact laws) on
 one contact's numbers, so both evaluate the same expressions in the same order and agree to
-the last bit. Only operators and ``np.sqrt`` appear, which numba compiles for scalars.
+the last bit. Only operators, ``np.sqrt`` and ``np.floor`` appear, which numba compiles for scalars.
 
+The walls' geometry is ``granflow.cells.primitives``' (compiled into the kernel the same way).
 The pair geometry is not here: the numpy reference forms the approach rate with ``np.einsum``,
 whose summation order (chosen by numpy for the processor) differs from the kernel's sequential
 sum in the last bit, and the stored reference runs pin both as they are.
 
 Sign conventions: an overlap δ > 0 means contact; its rate dδ/dt > 0 means approach; every law
-returns a repulsive force magnitude ≥ 0 along the contact normal. The base is the plane
-z = z_b(t) (normal +z), the side wall the cylinder ρ = R (normal −ρ̂, towards the axis).
+returns a repulsive force magnitude ≥ 0 along the contact normal.
 """
 import numpy as np
 
@@ -20,20 +20,10 @@ TOUCH_MARGIN = 1.0 + 1e-12
 on the overlap δ = r_i + r_j − |d| > 0 (both backends, so both select the same pairs)."""
 
 
-def side_wall_contact(x, y, vx, vy, rho2, radius, cell_radius):
-    """(overlap, o0, o1, rate) of a grain and the cylindrical side wall: overlap δ (m), the
-    outward radial unit vector (o0, o1) and dδ/dt (m/s), for a grain of ``radius`` (m) at
-    (x, y) (m) with horizontal velocity (vx, vy) (m/s) and ρ² = x² + y² (m²) in a cell of
-    ``cell_radius`` (m). The wall pushes the grain along −(o0, o1)."""
-    rho = np.sqrt(rho2)
-    o0, o1 = x / rho, y / rho
-    return rho + radius - cell_radius, o0, o1, vx * o0 + vy * o1
-
-
-def base_contact(base_position, base_velocity, radius, z, vz):
-    """(overlap, rate) of a grain of ``radius`` (m) at height z (m) with vertical velocity vz
-    (m/s) and the base at height ``base_position`` (m) moving at ``base_velocity`` (m/s)."""
-    return base_position + radius - z, base_velocity - vz
+def minimum_image(d, period):
+    """The component d (m) of a displacement along a periodic axis of ``period`` (m), shifted by
+    whole periods into [−period/2, period/2): the nearest image's."""
+    return d - period * np.floor(d / period + 0.5)
 
 
 def damping_power(force, elastic_force, rate):

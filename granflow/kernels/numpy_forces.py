@@ -10,7 +10,7 @@ import numpy as np
 
 from granflow.config.schema import PAIR_TYPES
 from granflow.geometry import NeighbourList
-from granflow.kernels.contact_geometry import TOUCH_MARGIN, base_contact, damping_power, side_wall_contact
+from granflow.kernels.contact_geometry import TOUCH_MARGIN, damping_power
 from granflow.kernels.numpy_friction import MECHANISMS, SideHistory
 
 _XYZ = np.arange(3)
@@ -54,9 +54,11 @@ class PairLaw:
 class ContactForces:
     """Evaluates accelerations (m/s²) for the integrator and keeps what the last evaluation saw.
 
+    The cell is its ``walls`` (``granflow.cells.Wall``, in the cell's order) and ``periods``.
     After each call: ``base_force`` (N, per grain, +z), ``base_velocity`` (m/s) and
     ``base_position`` (m) at that time; ``dissipation_power`` (W, all contacts),
-    ``base_force_total`` (N), each per replica (shape (R,); grain i is in replica
+    ``base_force_total`` (N), ``lid_force_total`` (N, +z: the vertical force of a lid that moves
+    with the base on the grains, whose work is Σ F u_b dt), each per replica (shape (R,); grain i is in replica
     ``replica_of[i]`` and only meets grains of its own replica), and ``elastic_energy()`` (J,
     per replica; computed on demand from the contacts kept, as frames need it, steps do not);
     ``max_overlap_ratio`` (largest δ / r) and ``worst`` (a description of the contact with that
@@ -66,14 +68,14 @@ class ContactForces:
     radius: np.ndarray
     mass: np.ndarray
     grain_grain: PairLaw
-    grain_wall: PairLaw
-    grain_base: PairLaw
     driver: object
-    cell_radius: float
-    side_wall: bool
-    base: bool
+    walls: tuple
     gravity: float
     neighbours: NeighbourList
+    grain_wall: PairLaw = None
+    grain_base: PairLaw = None
+    grain_lid: PairLaw = None
+    """The surface pair types' laws (None where the cell has no such wall)."""
     replica_of: np.ndarray = None
     """Each grain's replica (default: all in replica 0)."""
     replicas: int = 1
@@ -85,12 +87,10 @@ class ContactForces:
     """The last evaluation's contacts, as (law, grains, overlaps, species pairs, geometry) per pair
     type that had any."""
     base_force_total: np.ndarray = None
+    lid_force_total: np.ndarray = None
     max_overlap_ratio: float = 0.0
     worst: str = ""
     inverse_mass: np.ndarray = attrs.field(init=False)
-    wall_reach2: np.ndarray = attrs.field(init=False)
-    """Per grain, the squared distance from the axis (m²) beyond which it may touch the side
-    wall: (R − r)², −1 when it always may, +inf without a wall (shared with the compiled kernel)."""
     _no_contact: np.ndarray = attrs.field(init=False)
     _pairs_seen: int = attrs.field(default=-1, init=False)
     _reach: np.ndarray = attrs.field(default=None, init=False)
@@ -113,7 +113,8 @@ class ContactForces:
     """The last evaluation's dissipation power (W) per replica, pair type and mechanism, (R, 3, 3)
     (``PAIR_TYPES`` × ``MECHANISMS``)."""
     histories: dict = attrs.field(init=False, factory=dict)
-    """Per pair type with sub-models, its ``SideHistory`` (pairs: rows follow the pair list)."""
+    """The ``SideHistory`` of the pairs (``grain_grain``: rows follow the pair list) and of each
+    wall k (``wall_<k>``: a row per grain) whose pair type has sub-models."""
     _working: dict = attrs.field(init=False, factory=dict)
     _spring_energy: np.ndarray = attrs.field(init=False, default=None)
     _torque: np.ndarray = attrs.field(init=False, default=None)
@@ -122,9 +123,6 @@ class ContactForces:
 
     def __attrs_post_init__(self):
         self.inverse_mass = 1.0 / self.mass
-        reach = self.cell_radius - self.radius  # beyond ρ² = reach² a grain may touch the wall
-        self.wall_reach2 = (np.where(reach > 0.0, reach * reach, -1.0) if self.side_wall
-                            else np.full(len(self.radius), np.inf))
         self._no_contact = np.zeros(self.replicas)
         self._no_contact.flags.writeable = False
         if self.replica_of is None:
@@ -133,9 +131,12 @@ class ContactForces:
             self.species = np.zeros(len(self.radius), dtype=np.intp)
         if self.inertia is not None:
             self._inverse_inertia = 1.0 / self.inertia
-        rows = {"grain_grain": 0, "grain_wall": len(self.radius), "grain_base": len(self.radius)}
-        self.histories = {pair: SideHistory(frictions, rows[pair]) for pair, frictions in (self.friction or {}).items()
-                          if frictions[0].active}
+        frictions = {pair: entries for pair, entries in (self.friction or {}).items() if entries[0].active}
+        if "grain_grain" in frictions:
+            self.histories["grain_grain"] = SideHistory(frictions["grain_grain"], 0)
+        for k, wall in enumerate(self.walls):
+            if wall.pair in frictions:
+                self.histories[f"wall_{k}"] = SideHistory(frictions[wall.pair], len(self.radius))
 
     def __call__(self, x, v, t):
         """Accelerations (m/s²) at positions x (m), velocities v (m/s) and time t (s); with
@@ -146,20 +147,18 @@ class ContactForces:
         x, v = x[:n], v[:n]
         force = np.zeros((n, 3))
         # a shared zero until a contact adds to it (the sums are replaced, never updated in place)
-        self.dissipation_power = self.base_force_total = self._no_contact
+        self.dissipation_power = self.base_force_total = self.lid_force_total = self._no_contact
         self.loss_power = np.zeros((self.replicas, len(PAIR_TYPES), len(MECHANISMS)))
         self.contacts = []
         self.max_overlap_ratio, self.worst = 0.0, ""
         self._begin_friction(spin)
         self._grain_grain(x, v, force)
-        if self.side_wall:
-            self._side_wall(x, v, force)
         self.base_force = np.zeros(n)
         z_b, u_b, _ = self.driver.motion(t)
         self.base_position, self.base_velocity = float(z_b), float(u_b)
-        if self.base:
-            overlap = self._base(x, v, force)
-            if self.log is not None:
+        for k, wall in enumerate(self.walls):
+            overlap = self._wall(k, wall, x, v, force)
+            if wall.pair == "grain_base" and self.log is not None:
                 self.log.record(t, overlap, v, self.base_velocity, self.base_force, spin)
         acceleration = force * self.inverse_mass[:, None]
         acceleration[:, 2] -= self.gravity
@@ -187,7 +186,7 @@ class ContactForces:
         history = self._working.get("grain_grain")
         if history is not None:
             history.follow(i, j, len(x), self.neighbours.builds)
-        d = x[i] - x[j]
+        d = self.neighbours.displacement(x, i, j) if any(self.neighbours.periods) else x[i] - x[j]
         dist2 = np.einsum("ij,ij->i", d, d)
         near = np.flatnonzero(dist2 < self._reach2)
         dist = np.sqrt(dist2[near])
@@ -227,66 +226,56 @@ class ContactForces:
         self._account("grain_grain", i, dissipation, overlap, overlap / np.minimum(radius_i, radius_j),
                       lambda k: f"grains {i[k]} and {j[k]}", index, geometry)
 
-    def _side_wall(self, x, v, force):
-        xy = x[:, :2]
-        rho2 = np.einsum("ij,ij->i", xy, xy)
-        near = np.flatnonzero(rho2 > self.wall_reach2)  # a cheap test before the sqrt
+    def _wall(self, k, wall, x, v, force):
+        """Wall k's contacts (``wall``, a ``granflow.cells.Wall``): forces added to ``force``;
+        returns the overlaps (m) of all grains (−inf where the wall's ``near`` test fails: none
+        touches there), which the base's episode log takes."""
+        shift, speed = (self.base_position, self.base_velocity) if wall.moves_with_base else (0.0, 0.0)
+        overlaps = np.full(len(self.radius), -np.inf)
+        near = np.flatnonzero(wall.primitive.near(x[:, 0], x[:, 1], x[:, 2], self.radius, shift, *wall.parameters))
+        history = f"wall_{k}"
         if near.size == 0:
-            self._release_surface("grain_wall", near)
-            return
-        along_x, along_y = 3 * near, 3 * near + 1  # flat indices: 1-D indexing is the fast path
-        flat_x, flat_v, flat_force = x.reshape(-1), v.reshape(-1), force.reshape(-1)
-        overlap, o0, o1, rate = side_wall_contact(flat_x[along_x], flat_x[along_y], flat_v[along_x], flat_v[along_y],
-                                                  rho2[near], self.radius[near], self.cell_radius)
+            self._release_surface(history, wall.pair, near)
+            return overlaps
+        overlap, n0, n1, n2, rate = wall.primitive.contact(x[near, 0], x[near, 1], x[near, 2], v[near, 0], v[near, 1],
+                                                           v[near, 2], self.radius[near], shift, speed,
+                                                           *wall.parameters)
+        overlaps[near] = overlap
         kept = overlap > 0.0
-        self._release_surface("grain_wall", near[kept])
-        if not kept.any():
-            return
-        touching, overlap, o0, o1, rate = near[kept], overlap[kept], o0[kept], o1[kept], rate[kept]
-        along_x, along_y = along_x[kept], along_y[kept]
-        index, geometry = self.species[touching], self._surface_geometry(touching)
-        magnitude, dissipation = self.grain_wall.force(overlap, rate, index, geometry)
-        flat_force[along_x] -= magnitude * o0
-        flat_force[along_y] -= magnitude * o1
-        if "grain_wall" in self._working:
-            normal = np.column_stack([-o0, -o1, np.zeros_like(o0)])
-            self._surface_friction("grain_wall", touching, normal, v[touching], overlap, magnitude, force, index)
-        self._account("grain_wall", touching, dissipation, overlap, overlap / self.radius[touching],
-                      lambda k: f"grain {touching[k]} and the side wall", index, geometry)
-
-    def _base(self, x, v, force):
-        overlap, rate = base_contact(self.base_position, self.base_velocity, self.radius, x[:, 2], v[:, 2])
-        touching = np.flatnonzero(overlap > 0.0)
-        self._release_surface("grain_base", touching)
+        touching = near[kept]
+        self._release_surface(history, wall.pair, touching)
         if touching.size == 0:
-            return overlap
-        along_z = 3 * touching + 2
+            return overlaps
+        overlap, rate = overlap[kept], rate[kept]
+        normal = np.column_stack([np.broadcast_to(component, near.shape)[kept] for component in (n0, n1, n2)])
         index, geometry = self.species[touching], self._surface_geometry(touching)
-        magnitude, dissipation = self.grain_base.force(overlap[touching], rate[touching], index, geometry)
-        self.base_force[touching] = magnitude
-        self.base_force_total = np.bincount(self.replica_of[touching], magnitude, self.replicas)
-        force.reshape(-1)[along_z] += magnitude
-        if "grain_base" in self._working:
-            normal = np.zeros((touching.size, 3))
-            normal[:, 2] = 1.0
-            relative = v[touching] - np.array([0.0, 0.0, self.base_velocity])
-            self._surface_friction("grain_base", touching, normal, relative, overlap[touching], magnitude, force, index)
-        self._account("grain_base", touching, dissipation, overlap[touching],
-                      overlap[touching] / self.radius[touching], lambda k: f"grain {touching[k]} and the base",
-                      index, geometry)
-        return overlap
+        law = getattr(self, wall.pair)
+        magnitude, dissipation = law.force(overlap, rate, index, geometry)
+        force[touching] += magnitude[:, None] * normal
+        if wall.pair == "grain_base":
+            self.base_force[touching] = magnitude
+            self.base_force_total = np.bincount(self.replica_of[touching], magnitude, self.replicas)
+        elif wall.moves_with_base:  # a lid moving with the base works on the grains
+            self.lid_force_total = self.lid_force_total + np.bincount(self.replica_of[touching],
+                                                                      magnitude * normal[:, 2], self.replicas)
+        if history in self._working:
+            relative = v[touching] - np.array([0.0, 0.0, speed])
+            self._surface_friction(history, wall.pair, touching, normal, relative, overlap, magnitude, force, index)
+        self._account(wall.pair, touching, dissipation, overlap, overlap / self.radius[touching],
+                      lambda m: f"grain {touching[m]} and {wall.name}", index, geometry)
+        return overlaps
 
     def _surface_geometry(self, grains):
         """R_eff (m) and m_eff (kg) of ``grains`` against a wall or the base: their own."""
         return {"effective_radius": self.radius[grains], "effective_mass": self.mass[grains]}
 
-    def _surface_friction(self, pair, grains, normal, relative, overlap, magnitude, force, index):
-        """Friction of ``grains`` touching a wall or the base (unit normals towards the grains,
-        velocities relative to the surface, m/s; species-pair ``index``): forces and torques
-        added to theirs."""
+    def _surface_friction(self, history, pair, grains, normal, relative, overlap, magnitude, force, index):
+        """Friction of ``grains`` touching a wall (its ``history`` key and pair type; unit normals
+        towards the grains, velocities relative to the wall, m/s; species-pair ``index``): forces
+        and torques added to theirs."""
         radius = self.radius[grains]
         sizes = (radius, 0.0, radius, 0.0, radius, 1.0 / self.inverse_mass[grains], overlap)  # m as the kernel has it
-        tangential, torque, _ = self._friction(pair, self._working[pair], grains, grains, normal,
+        tangential, torque, _ = self._friction(pair, self._working[history], grains, grains, normal,
                                                (relative, self._spin[grains], (0.0, 0.0, 0.0)), sizes, magnitude,
                                                index)
         force[grains] += tangential
@@ -305,9 +294,9 @@ class ContactForces:
         self._spring_energy = self._spring_energy + np.bincount(replica, energy, self.replicas)
         return tangential, torque_i, torque_j
 
-    def _release_surface(self, pair, touching):
-        """Zero the wall or base rows of the grains not in ``touching``."""
-        history = self._working.get(pair)
+    def _release_surface(self, key, pair, touching):
+        """Zero the rows of wall history ``key`` (pair type ``pair``) of the grains not in ``touching``."""
+        history = self._working.get(key)
         if history is not None:
             self._release(pair, history, touching, lambda held: held)
 

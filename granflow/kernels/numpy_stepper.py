@@ -69,6 +69,7 @@ class NumpyStepper:
                     s.step_count += 1
                     if forces.dissipation_power is not forces._no_contact:  # else both add exact zeros
                         s.base_work += forces.base_force_total * forces.base_velocity * dt
+                        s.lid_work += forces.lid_force_total * forces.base_velocity * dt
                         s.dissipated += forces.dissipation_power * dt
                         s.losses += forces.loss_power * dt
                     if not forces.max_overlap_ratio <= bound:
@@ -80,7 +81,7 @@ class NumpyStepper:
             s.state.t = s.step_count * dt
 
     _LAST_EVALUATION = ("base_force", "base_velocity", "base_position", "dissipation_power", "contacts",
-                        "base_force_total", "max_overlap_ratio", "worst", "loss_power", "_spring_energy")
+                        "base_force_total", "lid_force_total", "max_overlap_ratio", "worst", "loss_power", "_spring_energy")
 
     def checkpoint(self):
         """The pair list and the last force evaluation's results, for checkpoints."""

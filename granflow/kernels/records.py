@@ -11,28 +11,31 @@ Per-grain vectors are flat arrays of 3N values (grain-major: x0 y0 z0 x1 ..., th
 """
 from collections import namedtuple
 
-Grains = namedtuple("Grains", "position velocity radius replica species inverse_mass wall_reach2 inverse_inertia "
-                               "wall_history base_history wall_held base_held")
-"""Per-grain state: positions (m) and velocities (m/s), flat 3N, or 6N when the grains rotate
-(then followed by ∫ω dt (rad) and the angular velocities (rad/s)); radii (m), replica and species indices,
-1/m (1/kg), the squared distance from the axis (m²) beyond which a grain may touch the side
-wall (−1: always may, +inf: no wall) and 1/I (1/(kg m²); empty without rotation), each (N,);
-the history rows (``granflow.contact.friction``) of each grain's contact with the side wall and
-with the base, (N, columns), and whether each of those rows may be nonzero (``held``: 1 from a
-contact update until the row is released; (N,) uint8)."""
+Grains = namedtuple("Grains", "position velocity radius replica species inverse_mass inverse_inertia "
+                               "wall_history base_history lid_history wall_held base_held lid_held")
+"""Per-grain state: positions (m, unwrapped in a periodic cell) and velocities (m/s), flat 3N,
+or 6N when the grains rotate (then followed by ∫ω dt (rad) and the angular velocities (rad/s));
+radii (m), replica and species indices, 1/m (1/kg) and 1/I (1/(kg m²); empty without
+rotation), each (N,); per surface pair type (grain_wall, grain_base, grain_lid) the history rows
+(``granflow.contact.friction``) of each grain's contact with each wall of that type — row
+s N + i for grain i and the type's s-th wall in the cell's order — (walls × N, columns), and
+whether each of those rows may be nonzero (``held``: 1 from a contact update until the row is
+released; (walls × N,) uint8)."""
 
-Constants = namedtuple("Constants", "dt gravity cell_radius base max_overlap cutoff skin axis_limit2 species")
-"""Run constants: time step (s), gravity (m/s², down), cell radius (m), whether the base is
-present, the overlap bound (share of a radius that stops the run), the pair-list cutoff (m: the
-largest pair's reach 2 r_max + skin; each pair's own is r_i + r_j + skin), the skin (m), the
-squared per-axis displacement (m²) that triggers a pair-list rebuild and the number of species S."""
+Constants = namedtuple("Constants", "dt gravity walls max_overlap cutoff skin axis_limit2 species period origin")
+"""Run constants: time step (s), gravity (m/s², down), the walls' parameter table (one row per
+wall of the cell, in its order), the overlap bound (share of a radius that stops the run), the
+pair-list cutoff (m: the largest pair's reach 2 r_max + skin; each pair's own is r_i + r_j +
+skin), the skin (m), the squared per-axis displacement (m²) that triggers a pair-list rebuild,
+the number of species S, and the cell's period (m, 0: not periodic) and periodic box origin (m)
+per axis, (3,) each."""
 
-Laws = namedtuple("Laws", "grain_grain grain_wall grain_base grain_grain_sliders grain_wall_sliders "
-                           "grain_base_sliders")
+Laws = namedtuple("Laws", "grain_grain grain_wall grain_base grain_lid grain_grain_sliders grain_wall_sliders "
+                           "grain_base_sliders grain_lid_sliders")
 """Each pair type's contact-law parameter table, (species pairs, parameters) in the law's
 parameter order, then each pair type's (tangential, rolling) sub-model parameter tables (no
-columns when absent). A grain–grain contact of species a, b reads row a S + b; a grain of species
-a against a wall or the base, row a (``granflow.config.contacts.PairModels.table``)."""
+columns when absent; one empty row for a pair type the cell does not have). A grain–grain
+contact of species a, b reads row a S + b; a grain of species a against a wall, row a (``granflow.config.contacts.PairModels.table``)."""
 
 BaseMotion = namedtuple("BaseMotion", "times position velocity")
 """The base at the end of each step of a kernel call: times (s), height z_b (m), velocity u_b (m/s)."""
@@ -54,13 +57,15 @@ PreviousPairs = namedtuple("PreviousPairs", "first second history held")
 grain–grain sub-models)."""
 
 Accumulators = namedtuple("Accumulators", "sums out per_replica")
-"""What the kernel adds up: ``sums`` (R, 2 + 9) [base work (J), dissipated energy (J), then the
-dissipated energy split (J) by pair type and mechanism] of the steps of a call, per replica;
-``out`` (4,) the largest overlap / radius, its contact's kind (0 pair, 1 wall, 2 base, −1 none)
-and its grains a, b (−1: none); ``per_replica`` (R, 3 + 9) the last force evaluation's
-[dissipation power (W), elastic energy (J), total base force (N), then the dissipation power
-split (W)]. The split's column for pair type k (0 grain–grain, 1 grain–wall, 2 grain–base) and
-mechanism m (0 normal damping, 1 tangential, 2 rolling) is 3 k + m after the first columns."""
+"""What the kernel adds up: ``sums`` (R, 3 + 12) [base work (J), dissipated energy (J), the work
+of a lid moving with the base (J), then the dissipated energy split (J) by pair type and
+mechanism] of the steps of a call, per replica; ``out`` (4,) the largest overlap / radius, its
+contact's kind (0 pair, 1 + k wall k of the cell, −1 none) and its grains a, b (−1: none);
+``per_replica`` (R, 4 + 12) the last force evaluation's [dissipation power (W), elastic energy
+(J), total base force (N), total vertical force of a moving lid (N), then the dissipation power
+split (W)]. The split's column for pair type k (0 grain–grain, 1 grain–wall, 2 grain–base, 3
+grain–lid) and mechanism m (0 normal damping, 1 tangential, 2 rolling) is 3 k + m after the
+first columns."""
 
 EpisodeLog = namedtuple("EpisodeLog", "touching open grain table count")
 """The grain–base episode log's arrays (``granflow.kernels.base_contacts``): per grain, whether it
@@ -77,11 +82,11 @@ the torque sums (flat 3N, zero between force evaluations; empty without rotation
 
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``Accumulators.out``."""
-WORK, DISSIPATED = 0, 1
+WORK, DISSIPATED, LID_WORK = 0, 1, 2
 """Columns of ``Accumulators.sums``."""
-POWER, ELASTIC, BASE_FORCE = 0, 1, 2
+POWER, ELASTIC, BASE_FORCE, LID_FORCE = 0, 1, 2, 3
 """Columns of ``Accumulators.per_replica``."""
-SUM_SPLIT, POWER_SPLIT = 2, 3
+SUM_SPLIT, POWER_SPLIT = 3, 4
 """The first dissipation-split column of ``Accumulators.sums`` and of ``per_replica``."""
-SPLIT_COLUMNS = 9
+SPLIT_COLUMNS = 12
 """Pair types × mechanisms."""

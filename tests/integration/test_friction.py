@@ -102,7 +102,7 @@ def test_frictional_bed_numba_matches_numpy(load_paper, integrator):
         runs[backend] = simulation
     reference, compiled = runs["numpy"], runs["numba"]
     assert compiled.backend == "numba"
-    assert (reference.losses[0, :, 1] > 0).all(), "every pair type slid"
+    assert (reference.losses[0, :3, 1] > 0).all(), "every pair type of the cell slid (it has no lid)"
     for name in ("position", "velocity", "angular_velocity"):
         a, b = getattr(reference.state, name), getattr(compiled.state, name)
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), name

@@ -26,8 +26,7 @@ def law_instances():
 def free_forces(law, count):
     pair = PairLaw.of(law)
     return ContactForces(radius=np.full(count, RADIUS), mass=np.full(count, PAPER_MASS), grain_grain=pair,
-                         grain_wall=pair, grain_base=pair, driver=Static(), cell_radius=1.0, side_wall=False,
-                         base=False, gravity=0.0, neighbours=NeighbourList(2 * RADIUS, 0.2 * RADIUS))
+                         driver=Static(), walls=(), gravity=0.0, neighbours=NeighbourList(2 * RADIUS, 0.2 * RADIUS))
 
 
 @settings(max_examples=60, deadline=None)

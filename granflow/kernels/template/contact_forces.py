@@ -11,14 +11,14 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
 
     ``pairs`` is the current ``PairList`` (its ``counts[0]`` pairs); ``scratch.plus`` and
     ``scratch.minus`` must be zero on entry and are left zero. The per-grain work runs in flat
-    loops that vectorise; only grains near the wall or the base, or still in a base episode,
-    take the branchy path."""
-    x, radius, replica, wall_reach2 = grains.position, grains.radius, grains.replica, grains.wall_reach2
+    loops that vectorise; only grains that may touch a wall (the header's ``near_walls``), are
+    still in a base episode or hold a wall history take the branchy path (``wall_contacts``)."""
+    x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
     out, per_replica = totals.out, totals.per_replica
     species, kinds = grains.species, constants.species
-    pg, pw, pb = laws.grain_grain[0], laws.grain_wall[0], laws.grain_base[0]  # one species: the only rows
+    pg = laws.grain_grain[0]  # one species: the only row
     n = radius.shape[0]
     spin, dt = 3 * n, constants.dt  # spin: where the angular velocities start in v
     worst = 0.0
@@ -32,6 +32,12 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         d0 = x[3 * i] - x[3 * j]
         d1 = x[3 * i + 1] - x[3 * j + 1]
         d2 = x[3 * i + 2] - x[3 * j + 2]
+        if PERIODIC_X:  # the nearest images (positions are unwrapped)
+            d0 = minimum_image(d0, constants.period[0])
+        if PERIODIC_Y:
+            d1 = minimum_image(d1, constants.period[1])
+        if PERIODIC_Z:
+            d2 = minimum_image(d2, constants.period[2])
         dist2 = d0 * d0 + d1 * d1 + d2 * d2
         reach = radius[i] + radius[j]
         if dist2 >= reach * reach * TOUCH_MARGIN:  # surely apart: skip the sqrt
@@ -83,75 +89,14 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             - per_replica[r, POWER_SPLIT + 2]
     for e in range(3 * n):  # plus becomes the total force (N)
         plus[e] = 0.0 + (plus[e] - minus[e])
-    touching = log.touching
+    touching, walls = log.touching, constants.walls
     for i in range(n):
-        rho2 = x[3 * i] * x[3 * i] + x[3 * i + 1] * x[3 * i + 1]
-        below, _ = base_contact(base_z, base_u, radius[i], x[3 * i + 2], v[3 * i + 2])
-        near[i] = (rho2 > wall_reach2[i]) | (below > 0.0) | (touching[i] != 0)
-        if SURFACE_FRICTION:  # a grain whose wall or base history must be released
-            near[i] = near[i] | (grains.wall_held[i] != 0) | (grains.base_held[i] != 0)
+        near[i] = near_walls(x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i], base_z, walls) | (touching[i] != 0)
+        if SURFACE_FRICTION:  # a grain whose wall history must be released
+            near[i] = near[i] | holds_wall_history(grains, i, n)
     for i in range(n):
-        if not near[i]:
-            continue
-        r = replica[i]
-        r_eff, m_eff = radius[i], 1.0 / grains.inverse_mass[i]  # against a wall or the base: the grain's own
-        rho2 = x[3 * i] * x[3 * i] + x[3 * i + 1] * x[3 * i + 1]
-        touches_wall = False
-        if rho2 > wall_reach2[i]:
-            overlap, o0, o1, rate = side_wall_contact(x[3 * i], x[3 * i + 1], v[3 * i], v[3 * i + 1], rho2, radius[i],
-                                                      constants.cell_radius)
-            if overlap > 0.0:
-                touches_wall = True
-                if kinds > 1:
-                    pw = laws.grain_wall[species[i]]
-                f = GW_FORCE(overlap, rate, pw, r_eff, m_eff)
-                loss = damping_power(f, GW_FORCE(overlap, 0.0, pw, r_eff, m_eff), rate)
-                per_replica[r, POWER] += loss
-                per_replica[r, POWER_SPLIT + 3] += loss
-                per_replica[r, ELASTIC] += GW_ENERGY(overlap, pw, r_eff, m_eff)
-                plus[3 * i] -= f * o0
-                plus[3 * i + 1] -= f * o1
-                if GW_FRICTION:
-                    normal = (-o0, -o1, 0.0)
-                    motion, sizes = surface_motion(grains, v, i, (v[3 * i], v[3 * i + 1], v[3 * i + 2]), overlap)
-                    sliders = (laws.grain_wall_sliders[0][species[i]], laws.grain_wall_sliders[1][species[i]])
-                    surface_friction(GW_CONTACT(sliders, grains.wall_history, i, normal, motion,
-                                                sizes, f, dt), i, scratch, (per_replica, grains.replica[i], 1))
-                    grains.wall_held[i] = 1
-                ratio = overlap / radius[i]
-                if ratio > worst:
-                    worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 1.0, i, -1
-        if GW_FRICTION and not touches_wall:
-            release(grains.wall_history, grains.wall_held, i, per_replica, r, 1, dt)
-        if constants.base:
-            overlap, rate = base_contact(base_z, base_u, radius[i], x[3 * i + 2], v[3 * i + 2])
-            if overlap > 0.0:
-                if kinds > 1:
-                    pb = laws.grain_base[species[i]]
-                f = GB_FORCE(overlap, rate, pb, r_eff, m_eff)
-                loss = damping_power(f, GB_FORCE(overlap, 0.0, pb, r_eff, m_eff), rate)
-                per_replica[r, POWER] += loss
-                per_replica[r, POWER_SPLIT + 6] += loss
-                per_replica[r, ELASTIC] += GB_ENERGY(overlap, pb, r_eff, m_eff)
-                per_replica[r, BASE_FORCE] += f
-                plus[3 * i + 2] += f
-                if GB_FRICTION:
-                    normal = (0.0, 0.0, 1.0)
-                    motion, sizes = surface_motion(grains, v, i, (v[3 * i], v[3 * i + 1], v[3 * i + 2] - base_u),
-                                                   overlap)
-                    sliders = (laws.grain_base_sliders[0][species[i]], laws.grain_base_sliders[1][species[i]])
-                    surface_friction(GB_CONTACT(sliders, grains.base_history, i, normal, motion,
-                                                sizes, f, dt), i, scratch, (per_replica, grains.replica[i], 2))
-                    grains.base_held[i] = 1
-                ratio = overlap / radius[i]
-                if ratio > worst:
-                    worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 2.0, i, -1
-                log_touch(log, i, t, constants.dt, overlap, v, n, base_u, f)
-            else:
-                if touching[i]:
-                    log_end(log, i, t, v, n, base_u)
-                if GB_FRICTION:
-                    release(grains.base_history, grains.base_held, i, per_replica, r, 2, dt)
+        if near[i]:
+            worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
     inverse_mass, gravity = grains.inverse_mass, constants.gravity
     for i in range(n):  # the accelerations; plus and minus are zeroed for the next call
         for k in range(3):
@@ -162,6 +107,91 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     if ROTATION:  # the angular accelerations follow the accelerations
         angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
     out[OUT_WORST] = worst
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, totals, log, worst):
+    """Grain i against a wall of the cell at time t (s): ``contact`` is the wall primitive's
+    (overlap, n0, n1, n2, rate) (overlap ≤ 0: apart); ``wall`` = (kind, slot, k, moves, speed,
+    base_u): its pair type (1 grain_wall, 2 grain_base, 3 grain_lid), its index among the cell's
+    walls of that type and among all, whether it moves with the base, its vertical speed (m/s)
+    and the base's (m/s). Adds the force, the torque, the losses and the stored energy, logs the
+    base's episodes and a moving lid's force; returns the largest overlap ratio so far
+    (``worst``; ``out`` names its contact)."""
+    overlap, n0, n1, n2, rate = contact
+    kind, slot, k, moves, speed, base_u = wall
+    n, r, species, dt = grains.radius.shape[0], grains.replica[i], grains.species[i], constants.dt
+    per_replica, row = totals.per_replica, slot * n + i
+    if not overlap > 0.0:
+        if kind == 2 and log.touching[i]:
+            log_end(log, i, t, v, n, base_u)
+        if kind == 1 and GW_FRICTION:
+            release(grains.wall_history, grains.wall_held, row, per_replica, r, 1, dt)
+        if kind == 2 and GB_FRICTION:
+            release(grains.base_history, grains.base_held, row, per_replica, r, 2, dt)
+        if kind == 3 and GL_FRICTION:
+            release(grains.lid_history, grains.lid_held, row, per_replica, r, 3, dt)
+        return worst
+    r_eff, m_eff = grains.radius[i], 1.0 / grains.inverse_mass[i]  # against a wall: the grain's own
+    if kind == 1:
+        p = laws.grain_wall[species]
+        f, elastic, energy = (GW_FORCE(overlap, rate, p, r_eff, m_eff), GW_FORCE(overlap, 0.0, p, r_eff, m_eff),
+                              GW_ENERGY(overlap, p, r_eff, m_eff))
+    elif kind == 2:
+        p = laws.grain_base[species]
+        f, elastic, energy = (GB_FORCE(overlap, rate, p, r_eff, m_eff), GB_FORCE(overlap, 0.0, p, r_eff, m_eff),
+                              GB_ENERGY(overlap, p, r_eff, m_eff))
+    else:
+        p = laws.grain_lid[species]
+        f, elastic, energy = (GL_FORCE(overlap, rate, p, r_eff, m_eff), GL_FORCE(overlap, 0.0, p, r_eff, m_eff),
+                              GL_ENERGY(overlap, p, r_eff, m_eff))
+    loss = damping_power(f, elastic, rate)
+    per_replica[r, POWER] += loss
+    per_replica[r, POWER_SPLIT + 3 * kind] += loss
+    per_replica[r, ELASTIC] += energy
+    if kind == 2:
+        per_replica[r, BASE_FORCE] += f
+    elif moves:  # a lid moving with the base works on the grains
+        per_replica[r, LID_FORCE] += f * n2
+    a, plus = 3 * i, scratch.plus
+    plus[a] += f * n0
+    plus[a + 1] += f * n1
+    plus[a + 2] += f * n2
+    if SURFACE_FRICTION:
+        normal = (n0, n1, n2)
+        motion, sizes = surface_motion(grains, v, i, (v[a], v[a + 1], v[a + 2] - speed), overlap)
+        accounting = (per_replica, r, kind)
+        if kind == 1 and GW_FRICTION:
+            sliders = (laws.grain_wall_sliders[0][species], laws.grain_wall_sliders[1][species])
+            surface_friction(GW_CONTACT(sliders, grains.wall_history, row, normal, motion, sizes, f, dt), i, scratch,
+                             accounting)
+            grains.wall_held[row] = 1
+        if kind == 2 and GB_FRICTION:
+            sliders = (laws.grain_base_sliders[0][species], laws.grain_base_sliders[1][species])
+            surface_friction(GB_CONTACT(sliders, grains.base_history, row, normal, motion, sizes, f, dt), i, scratch,
+                             accounting)
+            grains.base_held[row] = 1
+        if kind == 3 and GL_FRICTION:
+            sliders = (laws.grain_lid_sliders[0][species], laws.grain_lid_sliders[1][species])
+            surface_friction(GL_CONTACT(sliders, grains.lid_history, row, normal, motion, sizes, f, dt), i, scratch,
+                             accounting)
+            grains.lid_held[row] = 1
+    ratio = overlap / grains.radius[i]
+    if ratio > worst:
+        worst, totals.out[OUT_KIND], totals.out[OUT_A], totals.out[OUT_B] = ratio, 1.0 + k, i, -1
+    if kind == 2:
+        log_touch(log, i, t, dt, overlap, v, n, base_u, f)
+    return worst
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def holds_wall_history(grains, i, n):
+    """Whether grain i may hold a nonzero history row with some wall (its ``held`` flags)."""
+    held = False
+    for flags in (grains.wall_held, grains.base_held, grains.lid_held):
+        for row in range(i, flags.shape[0], n):
+            held = held | (flags[row] != 0)
+    return held
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
@@ -213,11 +243,13 @@ def log_end(log, i, t, v, n, base_velocity):
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def accumulate(totals, base_u, dt):
-    """Add this step's base work F u_b dt and dissipated energy P dt (J) to ``totals.sums``."""
+    """Add this step's base work F u_b dt, dissipated energy P dt and moving lid's work (J) to
+    ``totals.sums``."""
     sums, per_replica = totals.sums, totals.per_replica
     for r in range(per_replica.shape[0]):
         sums[r, WORK] += per_replica[r, BASE_FORCE] * base_u * dt
         sums[r, DISSIPATED] += per_replica[r, POWER] * dt
+        sums[r, LID_WORK] += per_replica[r, LID_FORCE] * base_u * dt
         for k in range(0, SPLIT_COLUMNS, 3):  # per pair type: normal damping, then friction and rolling
             sums[r, SUM_SPLIT + k] += per_replica[r, POWER_SPLIT + k] * dt
             if ROTATION:  # (zero without sub-models)

@@ -2,14 +2,16 @@
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells):
+def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells, period, origin):
     """Sorted (i < j) pairs of one replica closer than their reach r_i + r_j + ``skin`` (m), by a
     cell list of cells at least ``cutoff`` (the largest pair's reach) wide; returns the number
     of pairs, or −(number needed) when ``first``/``second`` are too small.
 
     ``cells`` is the search's ``CellList`` scratch; ``head`` bounds the number of cells, which
     are widened beyond ``cutoff`` when the grains spread over more (a cell list stays exact with
-    cells at least ``cutoff`` wide)."""
+    cells at least ``cutoff`` wide). Along an axis with ``period`` (m) > 0 the cells tile the
+    periodic box from ``origin`` (m) and wrap, and distances are the nearest images' (a periodic
+    side is at least twice the cutoff, so no pair is found twice)."""
     head, following, cell_of, partners, bounds, dims = cells
     n = replica.shape[0]
     lo, extent = bounds[:3], bounds[3:]
@@ -21,10 +23,12 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
             lo[k] = min(lo[k], x[3 * i + k])
             hi = max(hi, x[3 * i + k])
         extent[k] = hi - lo[k]
+        if period[k] > 0.0:
+            lo[k], extent[k] = origin[k], period[k]
     while True:
         total = replicas
         for k in range(3):
-            dims[k] = max(1, int(extent[k] / width) + 1)
+            dims[k] = max(1, int(extent[k] / width)) if period[k] > 0.0 else max(1, int(extent[k] / width) + 1)
             total *= dims[k]
         if total <= head.shape[0]:
             break
@@ -33,7 +37,12 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
         head[c] = -1
     for i in range(n - 1, -1, -1):  # each cell's list then runs in increasing grain order
         for k in range(3):
-            cell_of[3 * i + k] = min(dims[k] - 1, int((x[3 * i + k] - lo[k]) / width))
+            u = x[3 * i + k] - lo[k]
+            if period[k] > 0.0:  # the periodic box's cells, dims[k] of them, each ≥ width
+                u = u - period[k] * np.floor(u / period[k])
+                cell_of[3 * i + k] = min(dims[k] - 1, int(u * dims[k] / period[k]))
+            else:
+                cell_of[3 * i + k] = min(dims[k] - 1, int(u / width))
         c = ((replica[i] * dims[0] + cell_of[3 * i]) * dims[1] + cell_of[3 * i + 1]) * dims[2] + cell_of[3 * i + 2]
         following[i] = head[c]
         head[c] = i
@@ -41,16 +50,16 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
     for i in range(n):
         found = 0
         for dx in range(-1, 2):
-            cx = cell_of[3 * i] + dx
-            if cx < 0 or cx >= dims[0]:
+            cx = neighbour_cell(cell_of[3 * i] + dx, dx, dims[0], period[0] > 0.0)
+            if cx < 0:
                 continue
             for dy in range(-1, 2):
-                cy = cell_of[3 * i + 1] + dy
-                if cy < 0 or cy >= dims[1]:
+                cy = neighbour_cell(cell_of[3 * i + 1] + dy, dy, dims[1], period[1] > 0.0)
+                if cy < 0:
                     continue
                 for dz in range(-1, 2):
-                    cz = cell_of[3 * i + 2] + dz
-                    if cz < 0 or cz >= dims[2]:
+                    cz = neighbour_cell(cell_of[3 * i + 2] + dz, dz, dims[2], period[2] > 0.0)
+                    if cz < 0:
                         continue
                     j = head[((replica[i] * dims[0] + cx) * dims[1] + cy) * dims[2] + cz]
                     while j >= 0:
@@ -58,6 +67,8 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
                             d2 = 0.0
                             for k in range(3):
                                 d = x[3 * i + k] - x[3 * j + k]
+                                if period[k] > 0.0:
+                                    d = minimum_image(d, period[k])
                                 d2 += d * d
                             reach = radius[i] + radius[j] + skin
                             if d2 < reach * reach:
@@ -74,6 +85,18 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
                 second[count] = partners[m]
             count += 1
     return count if count <= first.shape[0] else -count
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def neighbour_cell(c, offset, dims, periodic):
+    """The cell index c = (a grain's cell + ``offset``) along one axis of ``dims`` cells, wrapped
+    when ``periodic``; −1 when it is outside the grid or, along a periodic axis of fewer than
+    three cells, the same cell as an earlier offset (each neighbouring cell is searched once)."""
+    if not periodic:
+        return c if 0 <= c < dims else -1
+    if (offset == -1 and dims < 3) or (offset == 1 and dims < 2):
+        return -1
+    return (c + dims) % dims
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
@@ -99,7 +122,7 @@ def refresh_pairs(x, far, grains, replicas, constants, pairs):
     if GG_FRICTION:
         keep_pairs(pairs, kept)
     found = build_pairs(x, grains.radius, constants.skin, grains.replica, replicas, constants.cutoff, pairs.first,
-                        pairs.second, pairs.cells)
+                        pairs.second, pairs.cells, constants.period, constants.origin)
     counts[0] = found
     if found < 0:
         return False

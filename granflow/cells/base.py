@@ -1,0 +1,177 @@
+"""The cell component: the walls, periodic boundaries, base and lid that hold a bed.
+
+A cell is a frozen attrs class whose fields are its YAML keys (``cell: {type: <name>, ...}``;
+``cylinder`` when ``type`` is absent). It describes its geometry to both step kernels as data,
+never as code of its own in a loop:
+
+``walls(stroke)``
+    its walls, a tuple of ``Wall`` (each a wall primitive of ``granflow.cells.primitives`` with
+    its parameters, its pair type — grain_wall, grain_base or grain_lid — and whether it moves
+    with the base), for a driver whose base rises to ``stroke`` (m). Each wall keeps its own
+    contact history per grain, so a grain in a box corner has one per wall it touches. The base
+    is the one wall of pair type grain_base (at most one); its episodes are logged and its work
+    is the heat flux's.
+``periods``
+    the period (m) along x, y, z, 0 for an axis that is not periodic; ``origin`` the low corner
+    (m) of the periodic box along its periodic axes.
+``base_area``
+    the area (m²) the base's power is divided by (the heat flux).
+``lateral(radius_max)``
+    the horizontal region the centres of inserted grains lie in: its area (m²) for grains of
+    radius up to ``radius_max`` and a sampler ``draw(r, rng) -> (x, y)`` of a centre for a grain
+    of radius r; ``column_height(volume, radius_max, packing)`` the height (m) of the column an
+    open cell's grains of total ``volume`` (m³) are inserted into (by default that at which they
+    fill a solid fraction ``packing`` of it).
+``insertion_height(floor, stroke)``
+    the top (m) below which inserted grains must lie (``inf``: no limit), and whether the grains
+    fill the whole height from the floor (under a lid; a cell without a floor: a gas) rather
+    than a column of ``grains.packing``.
+``check(largest_radius, cutoff, grain_key)``
+    a ConfigError naming the key (the cell's, or ``grain_key``, the largest grains' radius key)
+    if grains of ``largest_radius`` (m) do not fit or a periodic side is shorter than twice the
+    pair cutoff ``cutoff`` (m).
+
+Cells register through the ``granflow_cells`` hook; ``granflow.testing.check_cell`` checks a
+cell against this contract.
+"""
+import math
+from typing import ClassVar
+
+import attrs
+import numpy as np
+
+from granflow.config.fields import boolean, number
+from granflow.errors import ConfigError
+
+SURFACE_PAIR_TYPES = ("grain_wall", "grain_base", "grain_lid")
+"""The pair types of a grain and a wall of the cell."""
+AXES = ("x", "y", "z")
+
+
+@attrs.frozen
+class Wall:
+    """One wall of a cell: its ``name`` (for messages: "the side wall", "the base"), its
+    ``pair`` type, its ``primitive`` class with ``parameters`` (floats, in the primitive's
+    ``parameter_names`` order), and whether it ``moves_with_base`` (displaced by z_b, moving at
+    u_b) or is fixed."""
+
+    name: str
+    pair: str
+    primitive: type
+    parameters: tuple
+    moves_with_base: bool = False
+
+
+@attrs.frozen
+class Lid:
+    """``cell.lid``: a horizontal plane closing the cell from above, ``height`` (m) above the base
+    when it ``moves_with_base``, else above the top of the base's stroke (fixed)."""
+
+    height: float = number(doc="height above the base (moving) or above the top of its stroke (fixed), m",
+                           minimum=0, exclusive_minimum=True)
+    moves_with_base: bool = boolean(False, doc="whether the lid moves with the base (else it is fixed)")
+
+    def wall(self, stroke, primitive):
+        """The lid as a ``Wall`` (a downward plane ``primitive``) for a base rising to ``stroke`` (m)."""
+        height = self.height if self.moves_with_base else stroke + self.height
+        return Wall("the lid", "grain_lid", primitive, (0.0, 0.0, -1.0, -height), self.moves_with_base)
+
+    def lowest(self, stroke):
+        """The lowest height (m) the lid reaches (the base's lowest position is 0)."""
+        return self.height if self.moves_with_base else stroke + self.height
+
+
+class Cell:
+    """Base class of cells (see the module docstring for the contract)."""
+
+    name: ClassVar[str]
+    lid: Lid = None
+
+    def walls(self, stroke):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    @property
+    def periods(self):
+        return (0.0, 0.0, 0.0)
+
+    @property
+    def origin(self):
+        return (0.0, 0.0, 0.0)
+
+    @property
+    def base_area(self):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def lateral(self, radius_max):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def column_height(self, volume, radius_max, packing):
+        area, _ = self.lateral(radius_max)
+        return volume / (area * packing)
+
+    def check(self, largest_radius, cutoff, grain_key):
+        """No check beyond the fields' own."""
+
+    @property
+    def periodic(self):
+        """Whether some axis is periodic."""
+        return any(self.periods)
+
+    def wrap(self, position):
+        """(wrapped, image): ``position`` (m, (N, 3); the kernels keep positions unwrapped) shifted
+        by whole periods into the periodic box along its periodic axes, and the image counts (how
+        many periods were taken off; int, (N, 3)); (position, None) in a cell without periods."""
+        if not self.periodic:
+            return position, None
+        period = np.array([p if p > 0.0 else np.inf for p in self.periods])
+        image = np.where(np.isfinite(period), np.floor((position - np.array(self.origin)) / period), 0.0)
+        return position - image * np.where(np.isfinite(period), period, 0.0), image.astype(np.int32)
+
+    def pair_types(self, stroke=0.0):
+        """The surface pair types of this cell's walls (grain_grain is always present)."""
+        return tuple(pair for pair in SURFACE_PAIR_TYPES if any(wall.pair == pair for wall in self.walls(stroke)))
+
+    def insertion_height(self, floor, stroke):
+        """(top, fill): inserted grains lie below ``top`` (m), and fill the whole height from
+        ``floor`` (m) when ``fill``: under a lid, the space below its lowest position; in an
+        open cell, a column of ``grains.packing`` on the floor (top unbounded, fill False)."""
+        return (self.lid.lowest(stroke), True) if self.lid is not None else (math.inf, False)
+
+    def to_dict(self):
+        from granflow.config.fields import component_dict
+
+        data = component_dict(self)
+        if data.get("lid") is None:
+            data.pop("lid", None)  # an open cell's dict is as before lids existed
+        return data
+
+
+def lid_field():
+    """The optional ``lid`` section of a cell."""
+    from granflow.config.fields import structure
+
+    def parse(value, path):
+        return None if value is None else structure(Lid, value, path)
+
+    return attrs.field(default=None, metadata={"parse": parse, "doc": "a lid closing the cell (none: open top)"})
+
+
+MAX_LID_FILL = 0.3
+"""The largest share of the space under a lid (the region the grains' centres may take) that the
+grains' volume may fill: random sequential insertion jams near 0.38."""
+
+
+def check_lid_fits(cell, volume, radius_max, floor, stroke):
+    """A ConfigError at ``cell.lid.height`` if grains of total ``volume`` (m³), radius up to
+    ``radius_max`` (m), fill more than ``MAX_LID_FILL`` of the space their centres may take between
+    ``floor`` (m) and the lid's lowest position."""
+    top, _ = cell.insertion_height(floor, stroke)
+    area, _ = cell.lateral(radius_max)
+    space = area * (top - floor - 2.0 * radius_max)
+    fraction = volume / space if space > 0.0 else math.inf
+    if fraction > MAX_LID_FILL:
+        above = "the base" if cell.lid.moves_with_base else "the top of the stroke"
+        needed = volume / (area * MAX_LID_FILL) + 2.0 * radius_max + floor - top + cell.lid.height
+        raise ConfigError("cell.lid.height", f"{cell.lid.height:g} m is too low to hold the bed (it would fill "
+                                             f"{fraction:.3g} of the space under the lid, more than {MAX_LID_FILL:g}); "
+                                             f"the lid must be at least {needed:.4g} m above {above}")
