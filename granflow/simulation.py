@@ -12,8 +12,9 @@ from granflow.io.checkpoint import first_difference, remove_checkpoint, resume_s
 from granflow.kernels import make_stepper
 from granflow.kernels.base_contacts import BaseContactLog
 from granflow.config.schema import PAIR_TYPES
-from granflow.kernels.numpy_forces import ContactForces, PairLaw
+from granflow.kernels.numpy_forces import ContactForces
 from granflow.kernels.numpy_friction import MECHANISMS
+from granflow.kernels.numpy_laws import PairLaw
 from granflow.run_summary import MEASUREMENT_TIME, TIME_STEP
 from granflow.state import ParticleState
 from granflow.timestep import resolve_time_step
@@ -118,13 +119,14 @@ class Simulation:
                                    radius, mass, inertia=inertia, species=np.concatenate([bed[4] for bed in beds]))
         self.forces = ContactForces(
             radius=self.state.radius, mass=self.state.mass,
-            **{pair: PairLaw.of(models.default.law, [entry.contact.law for entry in models.table])
+            **{pair: PairLaw.of(models.default.law, [contact.law for contact in models.contacts])
                for pair, models in config.pair_models.items()},
             driver=self.driver, cell_radius=config.cell.radius, side_wall=config.cell.side_wall,
             base=config.cell.base, gravity=config.run.gravity, replica_of=self.replica_of, replicas=self.replicas,
             neighbours=NeighbourList(2.0 * radius.max(), config.run.skin * radius.min(), group_size=grains.count,
                                      radius=radius if radius.min() < radius.max() else None),
-            friction={pair: [entry.contact.friction for entry in models.table] for pair, models in config.pair_models.items()},
+            friction={pair: [contact.friction for contact in models.contacts]
+                      for pair, models in config.pair_models.items()},
             species=self.state.species, species_count=len(grains.species), inertia=inertia, dt=self.dt)
         self.step_count = 0
         self.checkpoint_step = 0
@@ -357,10 +359,11 @@ class Simulation:
 
     def _mechanisms(self):
         """Per pair type, the ways its contacts dissipate (normal damping; friction and rolling
-        resistance where it has those sub-models)."""
+        resistance where some of its species pairs have those sub-models)."""
         return {pair: ("normal",) + tuple(kind for kind in ("tangential", "rolling")
-                                          if getattr(contact.friction, kind) is not None)
-                for pair, contact in self.config.contacts.items()}
+                                          if any(getattr(contact.friction, kind) is not None
+                                                 for contact in models.contacts))
+                for pair, models in self.config.pair_models.items()}
 
 
 def _without_output_path(config_dict):

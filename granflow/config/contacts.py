@@ -6,9 +6,12 @@ unordered; one species name for grain_wall and grain_base) to a model of its own
 restitution is calibrated per species pair, at that pair's effective mass and radius (from the
 species' reference radii: a distribution's median). A material law's ``effective_modulus`` may
 be left out: it is then mixed per species pair from the species' ``young_modulus`` and
-``poisson_ratio`` (a wall and the base are rigid). Within a pair type every species pair has
-the same law and sub-model types (their parameters may differ): the step kernels evaluate one
-law per pair type, from a table of parameters per species pair.
+``poisson_ratio`` (a wall and the base are rigid). An override is a whole model: its own law
+type (grain_grain ``hertz``, say, but ``linear`` for small-large), its own tangential and
+rolling sub-model types or none (a frictionless species pair among frictional ones), and its
+parameters. The step kernels take a table of parameters per species pair and, where a pair
+type's species pairs differ in law or sub-model types, dispatch on each row's variant
+(``granflow.kernels.species_variants``).
 """
 import attrs
 
@@ -65,11 +68,16 @@ class PairModels:
     """One pair type's models: ``default`` (as written, calibrated at the first species pair),
     ``overrides`` {key as written: PairContact} and ``table``, a SpeciesPair per species pair in
     the kernels' order (grain_grain: index a S + b for species a, b, both orders; a wall or the
-    base: index a)."""
+    base: index a); their models, in that order, are ``contacts``."""
 
     default: PairContact
     overrides: dict
     table: tuple
+
+    @property
+    def contacts(self):
+        """The model of each species pair, in table order."""
+        return [entry.contact for entry in self.table]
 
     def with_contact(self, contact):
         """The same species pairs, every one (and the default) with ``contact``."""
@@ -119,7 +127,6 @@ def pair_models_from_dict(data, path, pair, grains, registry=None):
         table.append(SpeciesPair(species, radius, mass, resolve(written, model_path, species, radius, mass), model_path))
     first = table[0]
     default = resolve(data, path, first.species, first.effective_radius, first.effective_mass)
-    _check_uniform(default, table, overrides, path)
     written = {key: table[_table_index(pair, species, grains)].contact for species, (key, _, _) in overrides.items()}
     return PairModels(default, written, tuple(table))
 
@@ -171,20 +178,6 @@ def _with_material(model, path, species, grains, registry):
                                   f"{grains.species[index].name!r} has no {key} to mix it from")
         materials += [grains.species[index].young_modulus, grains.species[index].poisson_ratio]
     return {**model, MATERIAL_PARAMETER: effective_modulus(*materials)}
-
-
-def _check_uniform(default, table, overrides, path):
-    """ConfigError at an override whose law or sub-model types differ from the pair type's."""
-    def kinds(contact):
-        return (type(contact.law), type(contact.friction.tangential), type(contact.friction.rolling))
-
-    wanted = kinds(default)
-    for entry in table:
-        if kinds(entry.contact) != wanted:
-            override_path = overrides[frozenset(entry.species)][2]
-            raise ConfigError(join(override_path, "type"), f"must keep the pair type's law and sub-model types "
-                                                           f"({default.law.name}): one law per pair type, its "
-                                                           f"parameters may differ per species pair")
 
 
 def pair_contact_from_dict(data, path, effective_mass, effective_radius, registry=None):

@@ -80,8 +80,9 @@ class Config:
 
     @property
     def rotating(self):
-        """Whether the grains rotate: some pair type has a tangential or rolling sub-model."""
-        return any(self.contacts[pair].friction.active for pair in PAIR_TYPES)
+        """Whether the grains rotate: some species pair of some pair type has a tangential or
+        rolling sub-model."""
+        return any(contact.friction.active for pair in PAIR_TYPES for contact in self.pair_models[pair].contacts)
 
     def to_dict(self):
         """The resolved config as plain data (defaults filled; calibrated damping not included).

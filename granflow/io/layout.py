@@ -1,6 +1,7 @@
 """What a writer needs to lay out a run's file: sizes, per-grain constants, global attributes."""
 import hashlib
 import json
+import math
 
 import numpy as np
 import yaml
@@ -14,11 +15,13 @@ def output_layout(simulation):
     (and, for a bed of several species, ``species``: each grain's species name, as the viewer
     writers take it from ``granflow.io.export.run_frames``),
     ``replicas`` (count) and ``grain_replica`` (each grain's replica), ``attributes`` (global:
-    text, and each calibrated pair type's damping — per species pair, in the order of
-    ``granflow.config.contacts.PairModels.table``, when the bed has several species)."""
+    text, and the damping of each pair type with a calibrated species pair — per species pair, in
+    the order of ``granflow.config.contacts.PairModels.table``, when the bed has several species;
+    NaN for a species pair whose law has no damping)."""
     config = simulation.config
     calibrated = {f"calibrated_damping_{pair}": _calibrated_damping(config, pair)
-                  for pair, contact in config.contacts.items() if contact.calibrated}
+                  for pair, models in config.pair_models.items()
+                  if any(contact.calibrated for contact in models.contacts)}
     return {
         "grains": simulation.state.count,
         "radius": simulation.state.radius,
@@ -45,9 +48,10 @@ def output_layout(simulation):
 
 
 def _calibrated_damping(config, pair):
-    """A pair type's calibrated damping: one value, or one per species pair (table order)."""
-    values = [contact.law.parameters()[contact.law.parameter_names().index(contact.law.damping_parameter)]
-              for contact in (entry.contact for entry in config.pair_models[pair].table)]
+    """A pair type's calibrated damping: one value, or one per species pair (table order; NaN
+    where the species pair's law has no damping, its own law type's unit elsewhere)."""
+    values = [float(getattr(contact.law, contact.law.damping_parameter)) if contact.law.damping_parameter
+              else math.nan for contact in config.pair_models[pair].contacts]
     return values[0] if len(config.grains.species) == 1 else values
 
 

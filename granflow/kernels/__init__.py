@@ -30,11 +30,10 @@ def _compiled_stepper(simulation):
     numba import), else numba's JIT kernel, from which the ahead-of-time module is then built (unless
     ``$GRANFLOW_AHEAD_OF_TIME`` is 0)."""
     from granflow.kernels import ahead_of_time
-    from granflow.kernels.numba_backend import NumbaStepper, kernel_source, load_kernels
+    from granflow.kernels.numba_backend import NumbaStepper, kernel_source, kernel_variants, load_kernels
 
-    contacts = [simulation.config.contacts[pair] for pair in ("grain_grain", "grain_wall", "grain_base")]
-    laws = [contact.law for contact in contacts]
-    source, digest = kernel_source([type(law) for law in laws], [contact.friction for contact in contacts])
+    law_classes, frictions = kernel_variants(simulation.config)
+    source, digest = kernel_source(law_classes, frictions)
     key = simulation.integrator.kernel
     compiled = ahead_of_time.load(digest, key)
     if compiled is not None:
@@ -51,9 +50,9 @@ def _compiled_stepper(simulation):
         stepper = NumbaStepper(simulation, kernels)
         stepper.warm_up()
     except NumbaError as exc:
-        models = {model.name for contact in contacts for model in (contact.friction.tangential,
-                                                                   contact.friction.rolling) if model is not None}
-        names = ", ".join(sorted({law.name for law in laws}))
+        models = {model.name for variants in frictions for friction in variants
+                  for model in (friction.tangential, friction.rolling) if model is not None}
+        names = ", ".join(sorted({cls.name for classes in law_classes for cls in classes}))
         also = f" or sub-model(s) {', '.join(sorted(models))}" if models else ""
         first_line = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         warnings.warn(f"contact law(s) {names}{also} could not be compiled by numba ({first_line}); "

@@ -1,8 +1,9 @@
-"""The compiled backend: the numba step kernel, specialised to a run's three contact laws.
+"""The compiled backend: the numba step kernel, specialised to a run's contact laws.
 
-For each combination of laws a small module is generated (a header binding the laws' functions
-and the shared contact geometry, then the fragments of ``granflow.kernels.template``) under the
-kernel cache directory (``$GRANFLOW_CACHE_DIR``, default ``~/.cache/granflow/kernels``) and
+For each combination of laws (per pair type one, or several for species pairs of different laws:
+``granflow.kernels.species_variants``) a small module is generated (a header binding the laws'
+functions and the shared contact geometry, then the fragments of ``granflow.kernels.template``)
+under the kernel cache directory (``$GRANFLOW_CACHE_DIR``, default ``~/.cache/granflow/kernels``) and
 imported; numba caches its machine code next to it, so only the first run with a new
 combination of laws compiles.
 
@@ -32,10 +33,12 @@ import numpy as np
 
 from granflow.cache import cache_dir, source_digest, write_atomically
 from granflow.contact import slider
-from granflow.contact.friction import ContactFriction
+from granflow.contact.friction import ContactFriction, contact_function_source, describe_variants, dispatch_source
 from granflow.kernels import contact_friction, contact_geometry, records
 from granflow.kernels.records import (Accumulators, BaseMotion, CellList, Constants, EpisodeLog, Grains, Laws,
                                       PairList, PreviousPairs, Scratch)
+from granflow.kernels.species_variants import (dispatch_lines, friction_tables, friction_variants, history_columns,
+                                               law_table, law_variants)
 from granflow.kernels.template import FRAGMENTS
 from granflow.timestep import step_end_times
 
@@ -50,6 +53,9 @@ SHARED_FRICTION_FUNCTIONS = (slider.slide, slider.slide_without_history, slider.
                              contact_friction.contact_slip, contact_friction.contact_response)
 """The functions whose source the kernel of a run with sub-models includes (they call one
 another, so they are compiled in the kernel's module rather than each in its own)."""
+FRICTION_DECORATOR = "@njit(cache=True, error_model='numpy', _nrt=False)"
+"""The friction functions' decorator: LLVM inlines them; numba's IR inlining would re-type each
+call site and multiply the compile time."""
 
 
 def numba_available():
@@ -68,53 +74,79 @@ def _header(law_classes, frictions):
     lines += [f"{name} = njit(cache=True, inline='always', error_model='numpy')(_geometry.{name})"
               for name in GEOMETRY_FUNCTIONS]
     lines += _friction_header(frictions)
-    for tag, cls in zip(("GG", "GW", "GB"), law_classes):
-        names = cls.parameter_names()
-        digest = source_digest(cls.normal_force, cls.elastic_energy)
-        lines.append(f"# {tag}: {cls.__module__}.{cls.__qualname__}, source {digest}")
-        geometry = {"effective_radius": "r_eff", "effective_mass": "m_eff"}
-        unpacked = "".join(f", {geometry[name]}" for name in cls.geometry_names())
-        unpacked += "".join(f", p[{k}]" for k in range(len(names)))
-        lines += [
-            f"from {cls.__module__} import {cls.__qualname__} as _{tag}_LAW",
-            f"_{tag}_normal_force = njit(cache=True, error_model='numpy')(_{tag}_LAW.normal_force)",
-            f"_{tag}_elastic_energy = njit(cache=True, error_model='numpy')(_{tag}_LAW.elastic_energy)",
-            "@njit(cache=True, inline='always', error_model='numpy')",
-            f"def {tag}_FORCE(overlap, rate, p, r_eff, m_eff):",
-            f"    return _{tag}_normal_force(overlap, rate{unpacked})",
-            "@njit(cache=True, inline='always', error_model='numpy')",
-            f"def {tag}_ENERGY(overlap, p, r_eff, m_eff):",
-            f"    return _{tag}_elastic_energy(overlap{unpacked})",
-        ]
+    for (tag, _), classes in zip(PAIR_TYPES, law_classes):
+        lines += _law_header(tag, classes)
     return "\n".join(lines) + "\n"
+
+
+def _law_header(tag, classes):
+    """A pair type's laws in the header: each class's compiled ``normal_force`` and
+    ``elastic_energy`` (``_<tag>_...``; ``_<tag><k>_...`` for several) and ``<tag>_FORCE(overlap,
+    rate, p, r_eff, m_eff)``, ``<tag>_ENERGY(overlap, p, r_eff, m_eff)`` on a parameter row p,
+    which with several classes branch on the row's law index (its last column,
+    ``granflow.kernels.species_variants``)."""
+    names = [f"_{tag}"] if len(classes) == 1 else [f"_{tag}{k}" for k in range(len(classes))]
+    geometry = {"effective_radius": "r_eff", "effective_mass": "m_eff"}
+    lines, unpacked = [], []
+    for name, cls in zip(names, classes):
+        digest = source_digest(cls.normal_force, cls.elastic_energy)
+        lines += [f"# {tag}: {cls.__module__}.{cls.__qualname__}, source {digest}",
+                  f"from {cls.__module__} import {cls.__qualname__} as {name}_LAW",
+                  f"{name}_normal_force = njit(cache=True, error_model='numpy')({name}_LAW.normal_force)",
+                  f"{name}_elastic_energy = njit(cache=True, error_model='numpy')({name}_LAW.elastic_energy)"]
+        unpacked.append("".join(f", {geometry[key]}" for key in cls.geometry_names())
+                        + "".join(f", p[{k}]" for k in range(len(cls.parameter_names()))))
+    selector = f"p[{max(len(cls.parameter_names()) for cls in classes)}]"
+    decorator = "@njit(cache=True, inline='always', error_model='numpy')"
+    return lines + [
+        decorator, f"def {tag}_FORCE(overlap, rate, p, r_eff, m_eff):",
+        *dispatch_lines(selector, [f"{name}_normal_force(overlap, rate{args})" for name, args in zip(names, unpacked)]),
+        decorator, f"def {tag}_ENERGY(overlap, p, r_eff, m_eff):",
+        *dispatch_lines(selector, [f"{name}_elastic_energy(overlap{args})" for name, args in zip(names, unpacked)])]
 
 
 def _friction_header(frictions):
     """The friction part of the header: per pair type ``<tag>_FRICTION`` (a constant: numba
     prunes the branches it guards in kernels without sub-models), its sub-models' compiled
-    ``spring``/``dashpot`` and generated ``<tag>_SLIDERS`` and ``<tag>_CONTACT``;
+    ``spring``/``dashpot`` and generated ``<tag>_SLIDERS`` (dispatching to ``<tag><k>_SLIDERS``
+    when its species pairs have several sub-model variants) and ``<tag>_CONTACT``;
     ``SURFACE_FRICTION``, ``ROTATION``; and, when any pair type has sub-models, the source of
     the shared friction functions."""
-    active = {tag: friction for (tag, _), friction in zip(PAIR_TYPES, frictions) if friction.active}
+    active = {tag: variants for (tag, _), variants in zip(PAIR_TYPES, frictions)
+              if any(friction.active for friction in variants)}
     lines = [f"{tag}_FRICTION = {tag in active}" for tag, _ in PAIR_TYPES]
     lines += [f"SURFACE_FRICTION = {'GW' in active or 'GB' in active}", f"ROTATION = {bool(active)}"]
     if not active:
         return lines
-    decorator = "@njit(cache=True, error_model='numpy', _nrt=False)"  # LLVM inlines; numba's IR inlining would
-    # re-type each call site and multiply the compile time
     for function in SHARED_FRICTION_FUNCTIONS:
-        lines += [decorator, inspect.getsource(function).rstrip()]
-    for tag, friction in active.items():
-        for kind, model in (("T", friction.tangential), ("R", friction.rolling)):
-            if model is None:
-                continue
-            cls = type(model)
-            lines += [f"# {tag} {kind}: {cls.__module__}.{cls.__qualname__}, source {source_digest(cls.spring, cls.dashpot)}",
-                      f"from {cls.__module__} import {cls.__qualname__} as _{tag}_{kind}_MODEL"]
-            lines += [f"_{tag}_{kind}_{name} = njit(cache=True, error_model='numpy')(_{tag}_{kind}_MODEL.{name})"
-                      for name in ("spring", "dashpot")]
-        lines += [decorator, friction.source(tag).rstrip(), decorator, friction.contact_source(tag).rstrip()]
+        lines += [FRICTION_DECORATOR, inspect.getsource(function).rstrip()]
+    for tag, variants in active.items():
+        if len(variants) == 1:
+            lines += _slider_lines(tag, variants[0], None)
+        else:
+            columns = history_columns(variants)
+            for k, friction in enumerate(variants):
+                lines += _slider_lines(f"{tag}{k}", friction, columns)
+            width = max(len(friction.parameters()[0]) for friction in variants)
+            lines += [FRICTION_DECORATOR, dispatch_source(tag, variants, width).rstrip()]
+        lines += [FRICTION_DECORATOR, contact_function_source(tag, describe_variants(variants)).rstrip()]
     return lines
+
+
+def _slider_lines(tag, friction, columns):
+    """One sub-model variant in the header: its models' compiled ``spring``/``dashpot``
+    (``_<tag>_T_...``, ``_<tag>_R_...``) and its ``<tag>_SLIDERS`` on rows of ``columns``."""
+    lines = []
+    for kind, model in (("T", friction.tangential), ("R", friction.rolling)):
+        if model is None:
+            continue
+        cls = type(model)
+        digest = source_digest(cls.spring, cls.dashpot)
+        lines += [f"# {tag} {kind}: {cls.__module__}.{cls.__qualname__}, source {digest}",
+                  f"from {cls.__module__} import {cls.__qualname__} as _{tag}_{kind}_MODEL"]
+        lines += [f"_{tag}_{kind}_{name} = njit(cache=True, error_model='numpy')(_{tag}_{kind}_MODEL.{name})"
+                  for name in ("spring", "dashpot")]
+    return lines + [FRICTION_DECORATOR, friction.source(tag, columns).rstrip()]
 
 
 def pair_capacity(count, radius, cutoff, max_overlap):
@@ -125,11 +157,19 @@ def pair_capacity(count, radius, cutoff, max_overlap):
     return int(count * per_grain / 2) + count + 16
 
 
-def kernel_source(law_classes, frictions=(ContactFriction(),) * 3):
-    """The generated kernel module's source for these three law classes (grain–grain, –wall,
-    –base) and the pair types' ``ContactFriction`` sub-models, and its digest (which names the
-    module and its compiled copies; it covers the modules the kernel imports compiled code and
-    constants from, too)."""
+def kernel_variants(config):
+    """What ``kernel_source`` takes for ``config``: per pair type, its law classes and its
+    ``ContactFriction`` variants (``granflow.kernels.species_variants``)."""
+    tables = [config.pair_models[pair].contacts for _, pair in PAIR_TYPES]
+    return [law_variants(table)[0] for table in tables], [friction_variants(table)[0] for table in tables]
+
+
+def kernel_source(law_classes, frictions=((ContactFriction(),),) * 3):
+    """The generated kernel module's source for these law classes (per pair type, grain–grain,
+    –wall, –base: a tuple of classes, one per law variant of its species pairs) and the pair
+    types' ``ContactFriction`` variants (a tuple each), and its digest (which names the module
+    and its compiled copies; it covers every law and sub-model class's functions and the modules
+    the kernel imports compiled code and constants from, too)."""
     source = _header(law_classes, frictions) + "".join("\n\n" + (TEMPLATE / name).read_text(encoding="utf-8")
                                                        for name in FRAGMENTS)
     imported = "".join(Path(module.__file__).read_text(encoding="utf-8")
@@ -163,12 +203,9 @@ class NumbaStepper:
         self.simulation = s
         self.kernels = kernels
         config, n, replicas = s.config, s.state.count, s.replicas
-        contacts = [config.contacts[pair] for _, pair in PAIR_TYPES]
-        tables = [[entry.contact for entry in config.pair_models[pair].table] for _, pair in PAIR_TYPES]
-        self.laws = Laws(*(_rows([contact.law.parameters() for contact in table]) for table in tables),
-                         *(tuple(_rows([contact.friction.parameters()[k] for contact in table]) for k in (0, 1))
-                           for table in tables))
-        columns = [contact.friction.columns() for contact in contacts]
+        tables = [config.pair_models[pair].contacts for _, pair in PAIR_TYPES]
+        self.laws = Laws(*(law_table(table) for table in tables), *(friction_tables(table) for table in tables))
+        columns = [history_columns(friction_variants(table)[0]) for table in tables]
         neighbours = s.forces.neighbours  # the same pair-list rule as the numpy backend
         cutoff = neighbours.reach + neighbours.skin
         self.constants = Constants(dt=s.dt, gravity=config.run.gravity, cell_radius=config.cell.radius,
@@ -323,11 +360,6 @@ def _copy_pairs(pairs):
     return pairs._replace(first=pairs.first.copy(), second=pairs.second.copy(), counts=pairs.counts.copy(),
                           reference=pairs.reference.copy(), history=pairs.history.copy(), held=pairs.held.copy(),
                           previous=previous)
-
-
-def _rows(values):
-    """A parameter table: one row per species pair (floats), shape (species pairs, parameters)."""
-    return np.array(values, dtype=float).reshape(len(values), -1)
 
 
 def _flat(array, rows=None):

@@ -10,44 +10,11 @@ import numpy as np
 
 from granflow.config.schema import PAIR_TYPES
 from granflow.geometry import NeighbourList
-from granflow.kernels.contact_geometry import TOUCH_MARGIN, base_contact, damping_power, side_wall_contact
+from granflow.kernels.contact_geometry import TOUCH_MARGIN, base_contact, side_wall_contact
 from granflow.kernels.numpy_friction import MECHANISMS, SideHistory
+from granflow.kernels.numpy_laws import PairLaw
 
 _XYZ = np.arange(3)
-
-
-@attrs.frozen
-class PairLaw:
-    """A pair type's contact law bound to its parameter values, one row per species pair (what
-    the kernel calls per contact)."""
-
-    law: object
-    table: np.ndarray
-    """Parameter values, (species pairs, parameters), in ``granflow.config.contacts.PairModels.table`` order."""
-
-    @classmethod
-    def of(cls, law, species_laws=None):
-        """``law`` bound to its parameters, or to those of ``species_laws`` (one law of its
-        class per species pair, in table order)."""
-        laws = species_laws or (law,)
-        return cls(law, np.array([item.parameters() for item in laws], dtype=float).reshape(len(laws), -1))
-
-    def arguments(self, index, geometry):
-        """What follows (overlap, overlap_rate) for contacts of species pairs ``index`` ((P,)):
-        the geometry the law declares (from ``geometry``, {name: (P,) array}), then the
-        parameters (floats for a one-species bed, else one value per contact)."""
-        values = tuple(float(value) for value in self.table[0]) if len(self.table) == 1 else tuple(self.table[index].T)
-        return (*(geometry[name] for name in self.law.geometry_names()), *values)
-
-    def force(self, overlap, rate, index=None, geometry=None):
-        """Normal force (N) and damping power (W, ≥ 0 on average) for contacts δ > 0."""
-        arguments = self.arguments(index, geometry)
-        force = self.law.normal_force(overlap, rate, *arguments)
-        elastic = self.law.normal_force(overlap, 0.0, *arguments)  # laws take scalars too (numba does)
-        return force, damping_power(force, elastic, rate)
-
-    def energy(self, overlap, index=None, geometry=None):
-        return self.law.elastic_energy(overlap, *self.arguments(index, geometry))
 
 
 @attrs.define(eq=False)
@@ -68,6 +35,7 @@ class ContactForces:
     grain_grain: PairLaw
     grain_wall: PairLaw
     grain_base: PairLaw
+    """Each pair type's law (a ``SpeciesPairLaws`` where its species pairs have several law classes)."""
     driver: object
     cell_radius: float
     side_wall: bool
@@ -135,7 +103,7 @@ class ContactForces:
             self._inverse_inertia = 1.0 / self.inertia
         rows = {"grain_grain": 0, "grain_wall": len(self.radius), "grain_base": len(self.radius)}
         self.histories = {pair: SideHistory(frictions, rows[pair]) for pair, frictions in (self.friction or {}).items()
-                          if frictions[0].active}
+                          if any(friction.active for friction in frictions)}
 
     def __call__(self, x, v, t):
         """Accelerations (m/s²) at positions x (m), velocities v (m/s) and time t (s); with
@@ -204,7 +172,7 @@ class ContactForces:
         index = self.species[i] * self.species_count + self.species[j]
         radius_i, radius_j = self.radius[i], self.radius[j]
         geometry = None
-        if history is not None or self.grain_grain.law.geometry_names():
+        if history is not None or self.grain_grain.geometry_names():
             geometry = {"effective_radius": radius_i * radius_j / (radius_i + radius_j),
                         "effective_mass": 1.0 / (self.inverse_mass[i] + self.inverse_mass[j])}
         magnitude, dissipation = self.grain_grain.force(overlap, rate, index, geometry)

@@ -12,21 +12,49 @@ import copy
 import numpy as np
 
 from granflow.contact.friction import ENERGY_COLUMNS
+from granflow.kernels.species_variants import (friction_key, grouped, history_columns, members_of, variant_members,
+                                               variants)
 
 MECHANISMS = ("normal", "tangential", "rolling")
 """How a contact dissipates: normal damping, tangential (damping and sliding), rolling."""
 
 
-class SideHistory:
-    """One pair type's sub-models bound for numpy (``frictions``: the ``ContactFriction`` of each
-    species pair, in table order, all of one layout), and its contacts' history rows."""
+class BoundSliders:
+    """One sub-model variant bound for numpy: its generated contact update on history rows of
+    ``columns`` and its species pairs' parameters (``frictions``, table order)."""
 
-    def __init__(self, frictions, rows):
-        self.columns = frictions[0].columns()
-        self.update = frictions[0].bind()
+    def __init__(self, frictions, columns):
+        self.update = frictions[0].bind(columns=columns)
         self.parameters = tuple(tuple(values) for values in frictions[0].parameters())
         self.tables = tuple(np.array([friction.parameters()[k] for friction in frictions]) for k in (0, 1))
         """(tangential, rolling) parameters per species pair, (species pairs, parameters) each."""
+
+    def __call__(self, history, rows, normal, motion, sizes, normal_force, dt, index):
+        """The update of contacts of history ``rows`` of this variant's species pairs ``index``
+        (rows of its tables): (F_t, τ_i, τ_j) as (P, 3) arrays, the (P, 2) tangential and
+        rolling losses (W) and the stored energies (J)."""
+        columns = tuple(normal.T)
+        motion = tuple(tuple(vector.T) if np.ndim(vector) == 2 else vector for vector in motion)
+        parameters = self.parameters if len(self.tables[0]) == 1 else tuple(tuple(table[index].T)
+                                                                             for table in self.tables)
+        force, torque_i, torque_j, losses, energy = self.update(parameters, history, rows, columns, motion,
+                                                                sizes, normal_force, dt)
+        return (np.column_stack(force), np.column_stack(torque_i), np.column_stack(torque_j),
+                np.column_stack(losses), energy)
+
+
+class SideHistory:
+    """One pair type's sub-models bound for numpy (``frictions``: the ``ContactFriction`` of each
+    species pair, in table order) and its contacts' history rows (the widest variant's columns):
+    ``parts``, a ``BoundSliders`` per variant of sub-model types
+    (``granflow.kernels.species_variants``); ``variant``, each species pair's variant, and
+    ``row``, its row in that variant's tables."""
+
+    def __init__(self, frictions, rows):
+        representatives, self.variant = variants(frictions, friction_key)
+        self.columns = history_columns(representatives)
+        groups, self.row = variant_members(frictions, self.variant)
+        self.parts = tuple(BoundSliders(group, self.columns) for group in groups)
         self.history = np.zeros((rows, self.columns))
         self.keys = np.empty(0, dtype=np.int64)
         """The contacts the rows belong to, for a pair list (i N + j, sorted)."""
@@ -85,12 +113,10 @@ class SideHistory:
     def evaluate(self, rows, normal, motion, sizes, normal_force, dt, index):
         """The contact update for the contacts of history ``rows`` (arrays of contacts, of
         species pairs ``index``): (F_t, τ_i, τ_j) as (P, 3) arrays, the (P, 2) tangential and
-        rolling losses (W) and the stored energies (J)."""
-        columns = tuple(normal.T)
-        motion = tuple(tuple(vector.T) if np.ndim(vector) == 2 else vector for vector in motion)
-        parameters = self.parameters if len(self.tables[0]) == 1 else tuple(tuple(table[index].T)
-                                                                             for table in self.tables)
-        force, torque_i, torque_j, losses, energy = self.update(parameters, self.history, rows, columns, motion,
-                                                                sizes, normal_force, dt)
-        return (np.column_stack(force), np.column_stack(torque_i), np.column_stack(torque_j),
-                np.column_stack(losses), energy)
+        rolling losses (W) and the stored energies (J); variant by variant where the species
+        pairs have several."""
+        if len(self.parts) == 1:
+            return self.parts[0](self.history, rows, normal, motion, sizes, normal_force, dt, index)
+        return grouped(self.variant[index], lambda kind, members: self.parts[kind](
+            self.history, rows[members], normal[members], members_of(motion, members), members_of(sizes, members),
+            normal_force[members], dt, self.row[index[members]]))

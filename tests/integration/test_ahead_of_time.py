@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from granflow.kernels import ahead_of_time
-from granflow.kernels.numba_backend import kernel_source, load_kernels
+from granflow.kernels.numba_backend import kernel_source, kernel_variants, load_kernels
 from granflow.simulation import Simulation
 from tests.integration.test_backends import advance, bed_on_the_base
+from tests.integration.test_species_bed import bidisperse, lowered_onto_the_base
+from tests.integration.test_species_laws import mixed_laws
 
 pytest.importorskip("numba")
 
@@ -22,8 +24,7 @@ def builds_on(monkeypatch):
 
 
 def kernel_keys(simulation):
-    laws = [type(simulation.config.contacts[pair].law) for pair in ("grain_grain", "grain_wall", "grain_base")]
-    source, digest = kernel_source(laws)
+    source, digest = kernel_source(*kernel_variants(simulation.config))
     key = simulation.integrator.kernel
     reason = ahead_of_time.build_failure(digest, key)
     if reason is not None:  # e.g. no C compiler on this machine: runs use the JIT kernel
@@ -31,11 +32,12 @@ def kernel_keys(simulation):
     return source, digest, key
 
 
-@pytest.mark.parametrize("integrator", ["velocity_verlet", "gear"])
-def test_ahead_of_time_kernel_equals_the_jit_kernel(load_paper, integrator):
+def ahead_of_time_equals_jit(bed):
+    """Runs of ``bed()`` (a numba Simulation, built with builds on) on its ahead-of-time module
+    and on its JIT kernel: 10,000 steps, the same bit for bit."""
     runs = []
     for build in ("ahead_of_time", "jit"):
-        simulation = bed_on_the_base(load_paper, "numba", "kuwabara_kono", integrator)
+        simulation = bed()
         source, digest, key = kernel_keys(simulation)
         compiled = ahead_of_time.load(digest, key)
         assert compiled is not None, "the first run with these laws builds the ahead-of-time module"
@@ -46,6 +48,17 @@ def test_ahead_of_time_kernel_equals_the_jit_kernel(load_paper, integrator):
     assert np.array_equal(aot.state.position, jit.state.position)
     assert np.array_equal(aot.state.velocity, jit.state.velocity)
     assert np.array_equal(aot.base_work, jit.base_work) and aot.dissipated.sum() > 0
+
+
+@pytest.mark.parametrize("integrator", ["velocity_verlet", "gear"])
+def test_ahead_of_time_kernel_equals_the_jit_kernel(load_paper, integrator):
+    ahead_of_time_equals_jit(lambda: bed_on_the_base(load_paper, "numba", "kuwabara_kono", integrator))
+
+
+def test_ahead_of_time_kernel_of_species_pairs_of_other_laws_equals_the_jit_kernel(load_paper):
+    """Its entry points take the same records; only the generated dispatch differs."""
+    ahead_of_time_equals_jit(lambda: lowered_onto_the_base(Simulation(bidisperse(load_paper, "numba", "run.settle=0",
+                                                                                 *mixed_laws(False)))))
 
 
 def test_runs_load_it_without_numba(paper_config_path):

@@ -18,14 +18,14 @@ SPEED = 0.5
 """Approach speed of the head-on impact, m/s."""
 
 
-def two_grains(load_paper, backend, law):
+def two_grains(load_paper, backend, law, *extra):
     """A small grain (r = 1 mm, ρ = 1100) and a large one (3 mm, ρ = 7800) on the x axis, 1 µm
-    apart, approaching head-on at SPEED, on ``law`` (a YAML mapping) for every pair type; dt is
-    about 1/300 of the contact time."""
+    apart, approaching head-on at SPEED, on ``law`` (a YAML mapping) for every pair type, then
+    the overrides ``extra``; dt is about 1/300 of the contact time."""
     grains = ("[{name: small, count: 1, radius: 1.0e-3, density: 1100.0, young_modulus: 5.0e9, poisson_ratio: 0.3},"
               " {name: large, count: 1, radius: 3.0e-3, density: 7800.0, young_modulus: 2.0e11, poisson_ratio: 0.28}]")
     config = load_paper(f"grains={grains}", f"run.backend={backend}", "run.dt=1.5e-8", "cell.radius=0.02",
-                        *FREE, *(f"contacts.{pair}={law}" for pair in PAIR_TYPES))
+                        *FREE, *(f"contacts.{pair}={law}" for pair in PAIR_TYPES), *extra)
     simulation = Simulation(config)
     state = simulation.state
     state.position = [[-1.0005e-3, 0.0, 0.01], [3.0005e-3, 0.0, 0.01]]
@@ -88,30 +88,44 @@ def test_a_free_elastic_bidisperse_bed_conserves_energy_and_momentum(load_paper,
     assert np.abs(s.state.momentum() - momentum).max() <= 1e-12 * scale
 
 
-@pytest.mark.parametrize("friction", [False, True])
-def test_a_bidisperse_bed_runs_alike_on_both_backends(load_paper, friction):
+def lowered_onto_the_base(simulation):
+    """``simulation`` with its bed lowered onto the base's mid-stroke: the base rises into the
+    lowest grains."""
+    x, r = simulation.state.position, simulation.state.radius
+    x[:, 2] -= (x[:, 2] - r).min() - simulation.driver.stroke / 2
+    return simulation
+
+
+def runs_alike(load_paper, extra, rotating):
+    """The bidisperse bed with overrides ``extra`` stepped 10,000 times from the base on both
+    backends: positions, velocities (and spins, when ``rotating``), the base's work, the losses
+    and the pair-list builds agree to 1e-9. Returns the numpy run."""
     pytest.importorskip("numba")
-    law = "{type: kuwabara_kono, stiffness: 1.47e7, restitution: 0.7, reference_velocity: 0.54}"
-    extra = [*(f"contacts.{pair}={law}" for pair in PAIR_TYPES), "run.settle=0",
-             "contacts.grain_grain.species={small-large: {type: kuwabara_kono, stiffness: 2.0e7, restitution: 0.5, "
-             "reference_velocity: 0.54}}"]
-    if friction:  # every species pair of a pair type has its sub-models: the override too
-        extra += [*frictional_overrides(), *frictional_overrides(pairs=("grain_grain.species.small-large",))]
     runs = {}
     for backend in ("numpy", "numba"):
-        simulation = Simulation(bidisperse(load_paper, backend, *extra))
-        x, r = simulation.state.position, simulation.state.radius
-        x[:, 2] -= (x[:, 2] - r).min() - simulation.driver.stroke / 2  # the base rises into the lowest grains
+        simulation = lowered_onto_the_base(Simulation(bidisperse(load_paper, backend, "run.settle=0", *extra)))
         simulation.start_integrator()
         simulation.advance(10_000)
         runs[backend] = simulation
     reference, compiled = runs["numpy"], runs["numba"]
     assert compiled.backend == "numba" and reference.stepper.neighbour_builds > 1
     assert reference.dissipated > 0 and reference.base_work != 0.0
-    names = ("position", "velocity", "angular_velocity") if friction else ("position", "velocity")
+    names = ("position", "velocity", "angular_velocity") if rotating else ("position", "velocity")
     for name in names:
         a, b = getattr(reference.state, name), getattr(compiled.state, name)
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), name
     assert compiled.base_work == pytest.approx(reference.base_work, rel=1e-9)
     assert compiled.losses == pytest.approx(reference.losses, rel=1e-9, abs=1e-18)
     assert compiled.stepper.neighbour_builds == reference.stepper.neighbour_builds
+    return reference
+
+
+@pytest.mark.parametrize("friction", [False, True])
+def test_a_bidisperse_bed_runs_alike_on_both_backends(load_paper, friction):
+    law = "{type: kuwabara_kono, stiffness: 1.47e7, restitution: 0.7, reference_velocity: 0.54}"
+    extra = [*(f"contacts.{pair}={law}" for pair in PAIR_TYPES),
+             "contacts.grain_grain.species={small-large: {type: kuwabara_kono, stiffness: 2.0e7, restitution: 0.5, "
+             "reference_velocity: 0.54}}"]
+    if friction:  # every species pair of a pair type has its sub-models: the override too
+        extra += [*frictional_overrides(), *frictional_overrides(pairs=("grain_grain.species.small-large",))]
+    runs_alike(load_paper, extra, friction)

@@ -1,6 +1,7 @@
 """Grain species in the config: the three forms of ``grains``, radius distributions, masses from
-densities, per-species-pair contact models and their calibration, ``dt: auto`` over species
-pairs, polydisperse insertion, and one-line errors naming the key."""
+densities, per-species-pair contact models (of their own law and sub-model types too) and their
+calibration, ``dt: auto`` over species pairs, polydisperse insertion, and one-line errors naming
+the key."""
 import math
 
 import numpy as np
@@ -17,6 +18,11 @@ from tests.conftest import CONFIGS
 
 SMALL = "{name: small, count: 30, radius: 1.0e-3, density: 1100.0}"
 LARGE = "{name: large, count: 2, radius: 3.0e-3, density: 7800.0}"
+MIXED_GRAIN_GRAIN = ("contacts.grain_grain.species={small-large: {type: linear, stiffness: 2.0e4, restitution: 0.6, "
+                     "reference_velocity: 0.54}}")
+MIXED_BASE = ("contacts.grain_base.species={large: {type: hertz, stiffness: 1.47e7, reference_velocity: 0.54, "
+              "tangential: {type: linear_nohistory, damping: 0.02, friction: 0.3}}}")
+"""Overrides of other law and sub-model types than their pair types'."""
 
 
 def species_config(*overrides, grains=f"[{SMALL}, {LARGE}]"):
@@ -134,13 +140,45 @@ def test_bad_species_are_one_line_naming_the_key(grains, key, words):
      "contacts.grain_grain.species.small-huge", "unknown species"),
     ("contacts.grain_wall.species={huge: {type: hertz, stiffness: 1.0e7}}",
      "contacts.grain_wall.species.huge", "unknown species"),
-    ("contacts.grain_grain.species={small-large: {type: hertz, stiffness: 1.0e7}}",
-     "contacts.grain_grain.species.small-large.type", "one law per pair type"),
+    ("contacts.grain_grain.species={small-large: {type: lineer, stiffness: 1.0e4}}",
+     "contacts.grain_grain.species.small-large.type", "unknown contact law 'lineer'"),
+    ("contacts.grain_grain.species={small-large: {type: linear, stiffness: 1.0e4, damping: 0.1, stiffnes: 3.0}}",
+     "contacts.grain_grain.species.small-large.stiffnes", "unknown key"),
+    ("contacts.grain_base.species={large: {type: hertz, stiffness: 1.0e7, restitution: 0.5, reference_velocity: 0.5}}",
+     "contacts.grain_base.species.large.restitution", "no damping to calibrate"),
+    ("contacts.grain_wall.species={small: {type: hertz, stiffness: 1.0e7, tangential: {type: sticky}}}",
+     "contacts.grain_wall.species.small.tangential.type", "unknown tangential model 'sticky'"),
 ])
-def test_bad_overrides_are_one_line_naming_the_key(override, key, words):
+def test_bad_overrides_are_one_line_naming_the_key(override, key, words, capsys):
     with pytest.raises(ConfigError) as caught:
         species_config(override)
     assert caught.value.path == key and words in caught.value.message
+    code = main(["validate", str(CONFIGS / "sheikh2015.yaml"), "--set", f"grains=[{SMALL}, {LARGE}]",
+                 "--set", "cell.radius=0.02", "--set", override])
+    err = capsys.readouterr().err
+    assert code == 2 and key in err and err.count("\n") == 1
+
+
+def test_an_override_may_change_the_law_and_sub_model_types():
+    """Small-large linear among Kuwabara–Kono pairs (calibrated at its own m_eff), the large
+    grains on the base frictional on a frictionless pair type: the grains rotate."""
+    config = species_config(MIXED_GRAIN_GRAIN, MIXED_BASE)
+    table = config.pair_models["grain_grain"].table
+    assert [entry.contact.law.name for entry in table] == ["kuwabara_kono", "linear", "linear", "kuwabara_kono"]
+    assert table[1].contact.calibrated and table[1].contact.law.damping > 0
+    base = config.pair_models["grain_base"].contacts
+    assert [contact.friction.active for contact in base] == [False, True] and config.rotating
+    assert config.pair_models == species_config(f"contacts={config.to_dict()['contacts']}").pair_models
+
+
+def test_validate_shows_each_overrides_law_and_sub_models(capsys):
+    code = main(["validate", str(CONFIGS / "sheikh2015.yaml"), "--set", f"grains=[{SMALL}, {LARGE}]",
+                 "--set", "cell.radius=0.02", "--set", MIXED_GRAIN_GRAIN, "--set", MIXED_BASE])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "# grain_grain (small-large): linear law, damping = " in out and "calibrated for e = 0.6" in out
+    assert "# grain_base (large): hertz law, tangential linear_nohistory\n" in out
+    assert "      small-large:\n        type: linear\n" in out  # the resolved config, as a run stores it
 
 
 def test_the_cli_reports_a_bad_species_on_one_line(capsys):
@@ -154,3 +192,13 @@ def test_overrides_address_a_species_by_name_or_position():
     assert [(s.name, s.count, s.radius) for s in config.grains.species] == [("small", 30, 1.5e-3), ("large", 3, 3e-3)]
     with pytest.raises(ConfigError, match="grains.huge: no list item 'huge'"):
         species_config("grains.huge.count=3")
+
+
+def test_a_run_file_gives_each_species_pairs_damping_nan_for_a_law_without_one():
+    from granflow.io.layout import output_layout
+    from granflow.simulation import Simulation
+
+    config = species_config("run.backend=numpy", "contacts.grain_grain.species={small-large: {type: hertz, "
+                                                 "stiffness: 1.47e7, reference_velocity: 0.54}}")
+    damping = output_layout(Simulation(config))["attributes"]["calibrated_damping_grain_grain"]
+    assert damping[0] > 0 and damping[3] > 0 and math.isnan(damping[1]) and math.isnan(damping[2])
