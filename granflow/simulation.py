@@ -10,8 +10,9 @@ from granflow.io.checkpoint import first_difference, remove_checkpoint, resume_s
 from granflow.kernels import make_stepper
 from granflow.kernels.base_contacts import BaseContactLog
 from granflow.config.schema import PAIR_TYPES
-from granflow.kernels.numpy_forces import ContactForces, PairLaw
+from granflow.kernels.numpy_forces import ContactForces
 from granflow.kernels.numpy_friction import MECHANISMS
+from granflow.kernels.numpy_laws import PairLaw
 from granflow.run_summary import MEASUREMENT_TIME, TIME_STEP
 from granflow.state import ParticleState
 from granflow.timestep import resolve_time_step
@@ -121,14 +122,14 @@ class Simulation:
         self.forces = ContactForces(
             radius=self.state.radius, mass=self.state.mass,
             **{pair: PairLaw.of(config.pair_models[pair].default.law,
-                                [entry.contact.law for entry in config.pair_models[pair].table])
+                                [contact.law for contact in config.pair_models[pair].contacts])
                for pair in config.pair_types},
             driver=self.driver, walls=self.walls, gravity=config.run.gravity, replica_of=self.replica_of,
             replicas=self.replicas,
             neighbours=NeighbourList(2.0 * radius.max(), config.run.skin * radius.min(), group_size=grains.count,
                                      radius=radius if radius.min() < radius.max() else None,
                                      periods=config.cell.periods, origin=config.cell.origin),
-            friction={pair: [entry.contact.friction for entry in config.pair_models[pair].table]
+            friction={pair: [contact.friction for contact in config.pair_models[pair].contacts]
                       for pair in config.pair_types},
             species=self.state.species, species_count=len(grains.species), inertia=inertia, dt=self.dt)
         self.step_count = 0
@@ -377,10 +378,11 @@ class Simulation:
 
     def _mechanisms(self):
         """Per pair type, the ways its contacts dissipate (normal damping; friction and rolling
-        resistance where it has those sub-models)."""
+        resistance where some of its species pairs have those sub-models)."""
         return {pair: ("normal",) + tuple(kind for kind in ("tangential", "rolling")
-                                          if getattr(contact.friction, kind) is not None)
-                for pair, contact in self.config.contacts.items() if pair in self.config.pair_types}
+                                          if any(getattr(contact.friction, kind) is not None
+                                                 for contact in models.contacts))
+                for pair, models in self.config.pair_models.items() if pair in self.config.pair_types}
 
 
 def _without_output_path(config_dict):

@@ -17,7 +17,6 @@ import warnings
 
 import numpy as np
 
-from granflow.config.schema import PAIR_TYPES
 from granflow.errors import ConfigError
 
 AUTO_FRACTION = 100

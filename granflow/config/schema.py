@@ -2,7 +2,7 @@
 import attrs
 
 from granflow.config.contacts import PairContact, pair_models_from_dict
-from granflow.config.fields import boolean, choice, component, component_list, join, number, section, section_list, structure, text
+from granflow.config.fields import choice, component, component_list, join, number, section, section_list, structure, text
 from granflow.config.species import GrainsSection, grains_from_dict
 from granflow.errors import ConfigError
 
@@ -83,8 +83,9 @@ class Config:
 
     @property
     def rotating(self):
-        """Whether the grains rotate: some pair type of the run has a tangential or rolling sub-model."""
-        return any(self.contacts[pair].friction.active for pair in self.pair_types)
+        """Whether the grains rotate: some species pair of some pair type of the run has a
+        tangential or rolling sub-model."""
+        return any(contact.friction.active for pair in self.pair_types for contact in self.pair_models[pair].contacts)
 
     def to_dict(self):
         """The resolved config as plain data (defaults filled; calibrated damping not included).
