@@ -15,18 +15,20 @@ a grain–base damping of 1e6, which the step cannot resolve, gave −16)."""
 def balance_variables(work, dissipated, change, duration, base_area, lid_work=None):
     """The summary variables of one replica's energy balance over a measurement of ``duration``
     s: the base's work ``work`` (J), the dissipation ``dissipated`` (J), the change ``change`` (J)
-    of kinetic, potential and elastic energy, their residual (a share of the base work; NaN
-    without base work) and the base power per area (W m-2, ``base_area`` in m²); with a lid
+    of kinetic, potential and elastic energy, their residual (a share of the base work; of the
+    dissipated energy in a run whose base did no work, e.g. a cooling gas; NaN when neither)
+    and the base power per area (W m-2, ``base_area`` in m²; NaN without a base); with a lid
     that moves with the base, its work ``lid_work`` (J) too, which enters the balance."""
     imbalance = work - dissipated - change if lid_work is None else work + lid_work - dissipated - change
+    scale = work or dissipated
     lid = {} if lid_work is None else {"total_lid_work": Variable(lid_work, "J", "work done by the lid on the grains")}
     return {**lid,
         "total_base_work": Variable(work, "J", "work done by the base on the grains"),
         "total_dissipated_energy": Variable(dissipated, "J", "energy dissipated in all contacts"),
         "energy_change": Variable(float(change), "J", "change of kinetic, potential and elastic energy"),
-        ENERGY_BALANCE_RESIDUAL.name: ENERGY_BALANCE_RESIDUAL.variable(imbalance / work if work else float("nan")),
+        ENERGY_BALANCE_RESIDUAL.name: ENERGY_BALANCE_RESIDUAL.variable(imbalance / scale if scale else float("nan")),
         "mean_base_power_per_area": Variable(
-            work / duration / base_area, "W m-2",
+            work / duration / base_area if base_area else float("nan"), "W m-2",
             "mean power injected by the base per unit base area (exact work / time / area)"),
     }
 

@@ -2,7 +2,7 @@
 
 ::
 
-    from granflow.testing import check_contact_law, check_driver, check_tangential_model
+    from granflow.testing import check_cell, check_contact_law, check_driver, check_tangential_model
 
     def test_my_law_conforms():
         check_contact_law(MyLaw(stiffness=1.47e7, damping=50.0))
@@ -12,6 +12,9 @@
 
     def test_my_friction_conforms():
         check_tangential_model(MyFriction(stiffness=1e4, damping=0.0, friction=0.5))
+
+    def test_my_cell_conforms():  # and its walls' primitives (or check_wall_primitive alone)
+        check_cell(MyCell(radius=9e-3))
 
 Each function returns None when every check passes and raises ``ConformanceError`` (an
 AssertionError, so pytest shows it as a test failure) at the first check that fails; its
@@ -27,6 +30,7 @@ import attrs
 import numpy as np
 
 from granflow.testing_common import OVERLAP_SHARES, ConformanceError, check_numba, close, evaluate
+from granflow.testing_cells import CELL_CHECKS, PRIMITIVE_CHECKS, check_cell, check_wall_primitive
 from granflow.testing_submodels import SUBMODEL_CHECKS, check_rolling_model, check_tangential_model
 
 CONTACT_LAW_CHECKS = ("fields", "zero_force", "elementwise", "no_attraction", "elastic_energy",
@@ -305,4 +309,5 @@ def _motion(driver, t):
 
 
 __all__ = ["ConformanceError", "check_contact_law", "check_driver", "check_tangential_model", "check_rolling_model",
-           "CONTACT_LAW_CHECKS", "DRIVER_CHECKS", "SUBMODEL_CHECKS"]
+           "check_cell", "check_wall_primitive", "CONTACT_LAW_CHECKS", "DRIVER_CHECKS", "SUBMODEL_CHECKS",
+           "CELL_CHECKS", "PRIMITIVE_CHECKS"]

@@ -71,8 +71,8 @@ class Box(Cell):
 
     @property
     def base_area(self):
-        """Lx Ly, m²."""
-        return self.size[0] * self.size[1]
+        """Lx Ly, m² (0 without a base: a gas has no heat flux from a base)."""
+        return self.size[0] * self.size[1] if self.base else 0.0
 
     def lateral(self, radius_max):
         """(area, draw): (Lx − 2 r_max)(Ly − 2 r_max), and a centre drawn uniformly at least r from

@@ -199,9 +199,13 @@ def unstructure_fields(obj):
 
 
 def component(kind, default=attrs.NOTHING, *, doc):
-    """A field holding one component (``{type: ..., parameters}``)."""
-    return attrs.field(default=default, metadata={"parse": lambda value, path, registry: build_component(
-        kind, value, path, registry), "uses_registry": True, "doc": doc})
+    """A field holding one component (``{type: ..., parameters}``); null when its default is None
+    (the component is optional)."""
+
+    def parse(value, path, registry):
+        return None if value is None and default is None else build_component(kind, value, path, registry)
+
+    return attrs.field(default=default, metadata={"parse": parse, "uses_registry": True, "doc": doc})
 
 
 def component_list(kind, *, doc):

@@ -164,14 +164,14 @@ def _driver_and_gravity(top, present, registry):
 
 def _pair_models_from_dict(data, grains, present, registry):
     """{pair type: PairModels} of ``contacts``: grain_grain and the ``present`` surface pair types
-    are required, except grain_lid, which takes grain_wall's model when left out; a pair type the
-    cell does not have may be given (it is checked, not used)."""
+    are required (null counts as left out), except grain_lid, which takes grain_wall's model when
+    left out; a pair type the cell does not have may be given (it is checked, not used)."""
     if not isinstance(data, dict):
         raise ConfigError("contacts", f"must be a mapping of pair types, got {type(data).__name__}")
     for key in data:
         if key not in PAIR_TYPES:
             raise ConfigError(join("contacts", key), f"unknown pair type (known: {', '.join(PAIR_TYPES)})")
-    data = dict(data)
+    data = {pair: model for pair, model in data.items() if model is not None}  # null: not given
     if "grain_lid" in present and "grain_lid" not in data and "grain_wall" in data:
         data["grain_lid"] = data["grain_wall"]
     models = {}
@@ -190,6 +190,9 @@ def _check_consistency(config):
     if bounds:  # the grains' radii are known (or bounded): do they fit? (checked again on the drawn radii)
         largest, index = max(bounds)
         config.cell.check(largest, 0.0, config.grains.key(index, "radius"))
+    for k, diagnostic in enumerate(config.diagnostics):
+        if diagnostic.needs_base and "grain_base" not in config.pair_types:
+            raise ConfigError(join("diagnostics", str(k)), f"{diagnostic.name} observes the base; the cell has none")
     _check_fits(config.output.interval, "output.interval", config.run.duration, "run.duration")
     every = config.output.checkpoint_interval
     if every is not None and every < config.output.interval:

@@ -35,6 +35,9 @@ class Diagnostic:
     """Base class of diagnostics."""
 
     name: ClassVar[str]
+    needs_base: ClassVar[bool] = False
+    """Whether it observes the base (its work, its episodes, its area): a config whose cell has
+    no base may not name it."""
 
     @classmethod
     def summary_columns(cls):

@@ -98,6 +98,7 @@ class CollisionTyping(Diagnostic):
     sweep's summary tabulates the type fractions and energy shares."""
 
     name = "collision_typing"
+    needs_base = True
     extended_episodes: int = number(EXTENDED_MIN_EPISODES, doc="episodes that make an interaction extended type II",
                                     integer=True, minimum=2)
     extended_contact_factor: float = number(EXTENDED_CONTACT_TIME_FACTOR, minimum=1,

@@ -51,6 +51,7 @@ class HeatFlux(Diagnostic):
     """
 
     name = "heat_flux"
+    needs_base = True
     target_stderr: float = number(None, doc="stop when stderr/|mean| falls below this", minimum=0,
                                   exclusive_minimum=True, optional=True)
     min_cycles: float = number(0.0, doc="base periods measured before target_stderr may stop the run", minimum=0)

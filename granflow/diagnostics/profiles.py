@@ -33,6 +33,7 @@ class Profiles(Diagnostic):
     """
 
     name = "profiles"
+    needs_base = True
     bins: int = number(40, doc="number of height bins", integer=True, minimum=1)
     height: float = number(None, doc="top of the profiles, m (default 30 grain radii)", minimum=0,
                            exclusive_minimum=True, optional=True)

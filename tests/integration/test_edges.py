@@ -38,8 +38,9 @@ def one_line_error(capsys, argv, code=2):
 
 @pytest.fixture
 def interrupted(monkeypatch, capsys):
-    """``interrupted(output, *argv)``: a run of ``argv`` into ``output`` killed right after its
-    first checkpoint of the measurement (its checkpoint stays, as after kill -9)."""
+    """``interrupted(output, *argv, config=PAPER)``: a run of ``config`` with ``argv`` into
+    ``output`` killed right after its first checkpoint of the measurement (its checkpoint stays,
+    as after kill -9)."""
     real = granflow.simulation.write_checkpoint
 
     def write_then_die(output, state):
@@ -47,10 +48,10 @@ def interrupted(monkeypatch, capsys):
         if state["accumulators"][4]:
             raise KeyboardInterrupt
 
-    def run(output, *argv):
+    def run(output, *argv, config=PAPER):
         monkeypatch.setattr(granflow.simulation, "write_checkpoint", write_then_die)
         try:
-            assert main(["run", PAPER, "-o", str(output), *argv]) == 130
+            assert main(["run", str(config), "-o", str(output), *argv]) == 130
         finally:
             monkeypatch.setattr(granflow.simulation, "write_checkpoint", real)
         capsys.readouterr()

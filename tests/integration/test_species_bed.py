@@ -34,17 +34,19 @@ def two_grains(load_paper, backend, law, *extra):
     return simulation
 
 
-def contact_duration(simulation):
-    """The time (s) the two grains overlap — between the zero crossings of their gap, each
-    interpolated linearly between steps — stepping one step at a time, and the momentum change
-    relative to the largest |m v| of a grain."""
+def contact_duration(simulation, separation=lambda x: float(np.linalg.norm(x[1] - x[0]))):
+    """The time (s) the two grains overlap — between the zero crossings of their gap
+    (``separation`` of their positions less their radii), each interpolated linearly between
+    steps — stepping one step at a time, and the momentum change relative to the largest |m v|
+    of a grain."""
     s = simulation
     s.start_integrator()
     start = s.state.momentum().copy()
-    reach, gaps = s.state.radius.sum(), [np.linalg.norm(s.state.position[1] - s.state.position[0]) - s.state.radius.sum()]
+    reach = s.state.radius.sum()
+    gaps = [separation(s.state.position) - reach]
     while len(gaps) < 20_000 and not (min(gaps) < 0.0 < gaps[-1]):
         s.advance(1)
-        gaps.append(np.linalg.norm(s.state.position[1] - s.state.position[0]) - reach)
+        gaps.append(separation(s.state.position) - reach)
     assert min(gaps) < 0.0 < gaps[-1], "the grains did not collide and separate"
     gaps = np.array(gaps)
     first, last = np.flatnonzero(gaps < 0.0)[[0, -1]]
@@ -98,23 +100,31 @@ def lowered_onto_the_base(simulation):
 
 def runs_alike(load_paper, extra, rotating):
     """The bidisperse bed with overrides ``extra`` stepped 10,000 times from the base on both
-    backends: positions, velocities (and spins, when ``rotating``), the base's work, the losses
-    and the pair-list builds agree to 1e-9. Returns the numpy run."""
+    backends, as ``backends_agree``. Returns the numpy run."""
+    return backends_agree(lambda backend: lowered_onto_the_base(Simulation(bidisperse(
+        load_paper, backend, "run.settle=0", *extra))), rotating=rotating)
+
+
+def backends_agree(make, rotating=False, base=True, steps=10_000):
+    """``make(backend)``'s Simulation stepped ``steps`` times on both backends: positions,
+    velocities (and spins, when ``rotating``), the base's (when it has one) and a moving lid's
+    work, the losses and the pair-list builds agree to 1e-9. Returns the numpy run."""
     pytest.importorskip("numba")
     runs = {}
     for backend in ("numpy", "numba"):
-        simulation = lowered_onto_the_base(Simulation(bidisperse(load_paper, backend, "run.settle=0", *extra)))
+        simulation = make(backend)
         simulation.start_integrator()
-        simulation.advance(10_000)
+        simulation.advance(steps)
         runs[backend] = simulation
     reference, compiled = runs["numpy"], runs["numba"]
     assert compiled.backend == "numba" and reference.stepper.neighbour_builds > 1
-    assert reference.dissipated > 0 and reference.base_work != 0.0
+    assert (reference.dissipated > 0).all() and (reference.base_work != 0.0).all() == base
     names = ("position", "velocity", "angular_velocity") if rotating else ("position", "velocity")
     for name in names:
         a, b = getattr(reference.state, name), getattr(compiled.state, name)
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), name
     assert compiled.base_work == pytest.approx(reference.base_work, rel=1e-9)
+    assert compiled.lid_work == pytest.approx(reference.lid_work, rel=1e-9, abs=1e-18)
     assert compiled.losses == pytest.approx(reference.losses, rel=1e-9, abs=1e-18)
     assert compiled.stepper.neighbour_builds == reference.stepper.neighbour_builds
     return reference

@@ -91,12 +91,13 @@ def test_a_bed_of_mixed_species_laws_runs_alike_on_both_backends(load_paper, mon
     laws, sliders = calls(monkeypatch, PairLaw, "force"), calls(monkeypatch, BoundSliders, "__call__")
     reference = runs_alike(load_paper, mixed_laws(friction), friction)
     forces = reference.forces
-    for pair in ("grain_grain", "grain_base"):  # the numpy run evaluated contacts of every variant
-        assert {id(part) for part in getattr(forces, pair).parts} <= laws, pair
+    base = next(k for k, wall in enumerate(reference.walls) if wall.pair == "grain_base")
+    for pair, history in (("grain_grain", "grain_grain"), ("grain_base", f"wall_{base}")):
+        assert {id(part) for part in getattr(forces, pair).parts} <= laws, pair  # every variant was evaluated
         if friction:
-            assert {id(part) for part in forces.histories[pair].parts} <= sliders, pair
+            assert {id(part) for part in forces.histories[history].parts} <= sliders, pair
     if friction:
-        assert reference.losses[0, :, 1].all() and reference.losses[0, 0, 2] > 0  # friction and rolling acted
+        assert reference.losses[0, :3, 1].all() and reference.losses[0, 0, 2] > 0  # friction and rolling acted
 
 
 def test_the_numba_tables_carry_each_rows_law_and_sub_model_index(load_paper):
