@@ -24,6 +24,9 @@ def bed_simulation(config_path, grains, overrides=(), radius_ratio=None):
     if len(config.grains.species) != 1:
         raise InputError(f"--config: {config_path} has {len(config.grains.species)} species; the benchmark widens "
                          "a one-species bed (and --radius-ratio makes a bidisperse bed of it)")
+    if config.cell.name != "cylinder":
+        raise InputError(f"--config: {config_path} has a {config.cell.name} cell; the benchmark widens the cylinder "
+                         "of a one-species bed")
     if radius_ratio is None:
         radius = config.cell.radius * math.sqrt(grains / PAPER_GRAINS)
         return Simulation(load_config(config_path, [*overrides, f"grains.count={grains}", f"cell.radius={radius!r}"]))

@@ -12,15 +12,16 @@ draws a warning: its step does not resolve the contacts (residuals are typically
 a grain–base damping of 1e6, which the step cannot resolve, gave −16)."""
 
 
-def balance_variables(work, dissipated, change, duration, base_area, lid_work=None):
+def balance_variables(work, dissipated, change, duration, base_area, lid_work=None, has_base=True):
     """The summary variables of one replica's energy balance over a measurement of ``duration``
     s: the base's work ``work`` (J), the dissipation ``dissipated`` (J), the change ``change`` (J)
-    of kinetic, potential and elastic energy, their residual (a share of the base work; of the
-    dissipated energy in a run whose base did no work, e.g. a cooling gas; NaN when neither)
+    of kinetic, potential and elastic energy, their residual (a share of the base work, NaN
+    without base work; in a cell without a base — ``has_base`` False, e.g. a cooling gas — a
+    share of the dissipated energy)
     and the base power per area (W m-2, ``base_area`` in m²; NaN without a base); with a lid
     that moves with the base, its work ``lid_work`` (J) too, which enters the balance."""
     imbalance = work - dissipated - change if lid_work is None else work + lid_work - dissipated - change
-    scale = work or dissipated
+    scale = work if has_base else dissipated
     lid = {} if lid_work is None else {"total_lid_work": Variable(lid_work, "J", "work done by the lid on the grains")}
     return {**lid,
         "total_base_work": Variable(work, "J", "work done by the base on the grains"),

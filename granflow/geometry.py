@@ -4,7 +4,7 @@ import math
 import attrs
 import numpy as np
 
-from granflow.cells.base import check_lid_fits
+from granflow.cells.base import check_lid_fits, grain_volume
 from granflow.errors import ConfigError
 from granflow.kernels.contact_geometry import minimum_image
 
@@ -39,13 +39,11 @@ def insert_grains(radius, cell, stroke, packing, rng):
     """
     count, largest = len(radius), float(radius.max())
     _, draw = cell.lateral(largest)
-    sizes, counts = np.unique(radius, return_counts=True)
-    volume = sum(int(n) * (4.0 / 3.0) * float(r) ** 3 for r, n in zip(sizes, counts))
     floor = stroke  # (0 for a cell without a base: its driver is static)
     top, fill = cell.insertion_height(floor, stroke)
     if cell.lid is not None:
-        check_lid_fits(cell, volume, largest, floor, stroke)
-    height = top - floor - 2.0 * largest if fill else cell.column_height(volume, largest, packing)
+        check_lid_fits(cell, grain_volume(radius), largest, floor, stroke)
+    height = top - floor - 2.0 * largest if fill else cell.column_height(radius, packing)
     side = 2.0 * largest
     placed = np.empty((count, 3))
     bins = {}

@@ -7,6 +7,6 @@ MEASUREMENT_TIME = Column("measurement_time", "f8", "s", "length of the measurem
 TIME_STEP = Column("time_step", "f8", "s", "time step")
 ENERGY_BALANCE_RESIDUAL = Column("energy_balance_residual", "f8", "1",
                                  "(base work + moving lid's work - dissipation - energy change) / base work "
-                                 "(/ dissipation in a run whose base did no work)")
+                                 "(/ dissipation in a cell without a base)")
 RUN_COLUMNS = (MEASUREMENT_TIME, TIME_STEP, ENERGY_BALANCE_RESIDUAL)
 """The run's columns of a sweep's summary."""

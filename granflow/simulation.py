@@ -51,6 +51,9 @@ class IntervalRecord:
     episodes: dict
     state: object
     lid_work: float = 0.0
+    losses: object = None
+    """J, (pair types, mechanisms): the interval's dissipation split (``PAIR_TYPES`` ×
+    ``granflow.kernels.numpy_friction.MECHANISMS``)."""
 
 
 @attrs.frozen
@@ -290,12 +293,13 @@ class Simulation:
     def _measure_interval(self, steps):
         """Advance one output interval; one IntervalRecord per replica (its grains numbered 0..N−1)."""
         start, work, dissipated = self.step_count * self.dt, self.base_work.copy(), self.dissipated.copy()
-        lid_work = self.lid_work.copy()
+        lid_work, losses = self.lid_work.copy(), self.losses.copy()
         self.advance(steps)
         if not (np.isfinite(self.state.position).all() and np.isfinite(self.state.velocity).all()):
             self.fail("a position or velocity is not finite")
         end, s = self.step_count * self.dt, self.state
         work, dissipated, lid_work = self.base_work - work, self.dissipated - dissipated, self.lid_work - lid_work
+        losses = self.losses - losses
         energy, episodes = sum(self.energies()), self.base_log.drain()
         replica_of_episode = self.replica_of[episodes["grain"]]
         records = []
@@ -306,7 +310,7 @@ class Simulation:
                                   s.angular_velocity[grains], None if s.inertia is None else s.inertia[grains],
                                   s.species[grains])
             records.append(IntervalRecord(start, end, float(work[r]), float(dissipated[r]), float(energy[r]), steps,
-                                          own, state, float(lid_work[r])))
+                                          own, state, float(lid_work[r]), losses[r].copy()))
         return records
 
     def start_integrator(self):
@@ -360,7 +364,8 @@ class Simulation:
             summary[name] = Variable(value, units, long_name)
         change = sum(self.energies()) - sum(energy_start)
         balances = [balance_variables(float(self.base_work[r]), float(self.dissipated[r]), change[r], duration,
-                                      self.base_area, float(self.lid_work[r]) if self.moving_lid else None)
+                                      self.base_area, float(self.lid_work[r]) if self.moving_lid else None,
+                                      has_base="grain_base" in self.config.pair_types)
                     for r in range(self.replicas)]
         for balance, losses in zip(balances, self.losses):
             balance.update(dissipation_variables(losses, self._mechanisms()))

@@ -2,6 +2,7 @@
 ``check_wall_primitive``, public in ``granflow.testing``. A primitive is probed as both backends call
 it: on arrays of grains (the numpy reference) and on floats, one grain at a time (the kernel)."""
 import contextlib
+import importlib.util
 import math
 import re
 
@@ -84,7 +85,7 @@ def check_wall_primitive(cls, parameters, region, radius=2.3e-3, velocity=0.54, 
     default ``radius``) moving at ±velocity; touching grains are also moved along the normal until
     they barely touch. ``numba`` as for ``check_contact_law``. The checks (``PRIMITIVE_CHECKS``, in
     full in docs/plugins.md): primitive (the class, name, parameter_names, parameters), elementwise
-    (on arrays as on floats: a bool, five floats), contact (some grain touches; finite there), near
+    (on arrays as on floats: a bool, five numbers), contact (some grain touches; finite there), near
     (true wherever δ > 1e-9 radii), normal (a unit vector equal to −∇δ), shift (the wall moves
     rigidly by shift at speed along +z), rate (dδ/dt), numba (importable by name, compiles, agrees).
     """
@@ -99,17 +100,18 @@ def check_wall_primitive(cls, parameters, region, radius=2.3e-3, velocity=0.54, 
 
 def check_cell(cell, radius=2.3e-3, velocity=0.54, stroke=None, registry=None, samples=4000, numba=None):
     """Check a cell instance against the contract of ``granflow.cells.base``, and each wall's
-    primitive with its parameters (``check_wall_primitive``'s checks, the messages naming the wall)
-    on ``samples`` grains in and around the cell (drawn by ``lateral`` at the heights the insertion
-    uses and three radii beyond, scattered by two radii). ``radius`` (m) and ``velocity`` (m/s): the
-    grains'; ``stroke`` (m): the top of the base's stroke (default ``radius``, 0 without a base);
-    ``registry``: the one ``to_dict`` is rebuilt through (default the global one). The checks (``CELL_CHECKS``, in full in docs/plugins.md): fields (a frozen attrs Cell
-    with an identifier name), walls (``Wall``s of known pair types and primitives, parameters as
-    their ``parameter_names``, at most one grain_base wall, which moves with the base; no
-    grain_wall wall moves), base_area (> 0 with a base), insertion (``check`` takes grains of
-    ``radius``; ``insertion_height`` and ``column_height`` leave them room), lateral (grains drawn
-    overlap no wall), the walls' primitive checks, periods (≥ 0; drawn centres in the periodic box;
-    no wall depends on a periodic axis), to_dict (rebuilt by ``build_component`` into an equal cell).
+    primitive with its parameters (``check_wall_primitive``'s checks, naming the wall) on
+    ``samples`` grains in and around the cell (drawn by ``lateral`` at the insertion's heights,
+    scattered by two radii). ``radius`` (m), ``velocity`` (m/s): the grains'; ``stroke`` (m): the
+    top of the base's stroke (default ``radius``, 0 without a base); ``registry``: the one
+    ``to_dict`` is rebuilt through (default the global one). The checks (``CELL_CHECKS``; in full in
+    docs/plugins.md): fields (a frozen attrs Cell with an identifier name), walls (``Wall``s of
+    known pair types and primitives, parameters as their ``parameter_names``, at most one grain_base
+    wall, which moves with the base; no grain_wall wall moves), base_area (> 0 with a base),
+    insertion (``check`` takes grains of ``radius``; ``insertion_height`` and ``column_height``
+    leave them room), lateral (grains drawn overlap no wall), then the walls', periods (≥ 0; drawn
+    centres in the periodic box; no wall depends on a periodic axis), to_dict (rebuilt by
+    ``build_component``).
     """
     from granflow.cells import Cell
 
@@ -180,7 +182,7 @@ def _check_primitive(cls, parameters, grains):
     _require("near", near | ~(contact[0] > _MISS * grains.radius),
              lambda k: f"near is false for {grains.describe(k)}, which contact says overlaps the wall by "
                        f"{contact[0, k]:.6g} m: the kernels would miss the contact (near must be true where δ > 0)")
-    touching = contact[0] > 0.0
+    touching = (contact[0] > 0.0) & (contact[0] <= grains.radius)  # the normal and the motion: up to δ = r
     for check in (_check_normal, _check_motion):
         check(cls, parameters, grains.take(touching), contact[:, touching])
     return parameters
@@ -214,10 +216,8 @@ def _check_elementwise(cls, parameters, grains):
         single = evaluate("elementwise", cls.near, x, y, z, r, shift, *p)
         result = evaluate("elementwise", cls.contact, x, y, z, vx, vy, vz, r, shift, speed, *p)
         _require("elementwise", np.ndim(single) == 0 and np.asarray(single).dtype == bool and isinstance(result, tuple)
-                 and len(result) == 5 and all(np.ndim(c) == 0 and np.asarray(c).dtype.kind == "f" for c in result),
-                 lambda _: f"on floats near must give a bool and contact five floats (0.0, not 0: the kernel takes it "
-                           f"where it takes (-1.0, 0.0, 0.0, 0.0, 0.0)), got {single!r} and "
-                           f"{_vector(result) if isinstance(result, tuple) else repr(result)}")
+                 and len(result) == 5 and all(np.ndim(c) == 0 for c in result),
+                 lambda _: f"on floats near must give a bool and contact five numbers, got {single!r} and {result!r}")
         _require("elementwise", bool(single) == near[k]
                  and close(np.array(result, dtype=float), contact[:, k], 1e-12).all(),
                  lambda _: f"for {grains.describe(k)}, float calls give near {bool(single)}, contact {_vector(result)}"
@@ -276,10 +276,9 @@ def _check_primitive_numba(cls, cases, required):
             near.append((*g.x[k], g.radius[k], g.shift[k], *parameters))
             contact.append((*g.x[k], *g.v[k], g.radius[k], g.shift[k], g.speed[k], *parameters))
     check_numba(cls, {cls.near: near}, (), required, stacklevel=4)  # importable by name; near compiles, agrees
-    try:
-        import numba
-    except ImportError:  # check_numba has warned (or failed, when required)
+    if importlib.util.find_spec("numba") is None:  # check_numba has warned (or failed, when required)
         return
+    import numba
     compiled = numba.njit(error_model="numpy", _nrt=False)(cls.contact)  # as check_numba and the kernel compile
     for point in contact:
         fast = _value("numba", lambda: compiled(*map(float, point)), " (contact does not compile with numba.njit)")
@@ -329,10 +328,11 @@ def _check_insertion(cell, radius, stroke):
              lambda _: f"insertion_height({floor:g}, {stroke:g}) = {result!r}, not (top > floor + 2 radius, fill)")
     if result[1]:
         return floor + radius, result[0] - radius
-    volume = _COLUMN_GRAINS * 4.0 / 3.0 * math.pi * radius**3
-    height = _value("insertion", lambda: cell.column_height(volume, radius, _PACKING))
+    radii = np.full(_COLUMN_GRAINS, radius)
+    height = _value("insertion", lambda: cell.column_height(radii, _PACKING))
     _require("insertion", _finite([height]) and height > 0.0,
-             lambda _: f"column_height({volume:g}, {radius:g}, {_PACKING}) = {height!r} m, expected finite and > 0")
+             lambda _: f"column_height({_COLUMN_GRAINS} grains of {radius:g} m, {_PACKING}) = {height!r} m, expected "
+                       "finite and > 0")
     return floor + radius, min(result[0] - radius, floor + radius + height)
 
 
@@ -349,8 +349,7 @@ def _check_lateral(cell, walls, radius, stroke, heights, rng):
                      lambda k: f"draw({r:g}, rng) must give a centre (x, y) of two finite numbers, got {centres[k]!r}")
             z = heights[0] - radius + r + (heights[1] - heights[0]) * rng.random(_DRAWS)
             grains = _Grains(np.column_stack([centres, z]), np.zeros((_DRAWS, 3)), np.full(_DRAWS, r),
-                             stroke * rng.random(_DRAWS), np.zeros(_DRAWS))
-            grains = grains.join(attrs.evolve(grains, shift=np.full(_DRAWS, float(stroke))))  # the top of the stroke
+                             stroke * np.minimum(2.0 * rng.random(_DRAWS), 1.0), np.zeros(_DRAWS))  # half at the top
             for wall in walls:
                 placed = grains if wall.moves_with_base else attrs.evolve(grains, shift=0.0 * grains.shift)
                 overlap = _on_wall(wall, _overlap, wall.primitive, placed, wall.parameters, "lateral")

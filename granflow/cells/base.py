@@ -19,9 +19,9 @@ never as code of its own in a loop:
 ``lateral(radius_max)``
     the horizontal region the centres of inserted grains lie in: its area (m²) for grains of
     radius up to ``radius_max`` and a sampler ``draw(r, rng) -> (x, y)`` of a centre for a grain
-    of radius r; ``column_height(volume, radius_max, packing)`` the height (m) of the column an
-    open cell's grains of total ``volume`` (m³) are inserted into (by default that at which they
-    fill a solid fraction ``packing`` of it).
+    of radius r; ``column_height(radius, packing)`` the height (m) of the column an open cell's
+    grains of radii ``radius`` (m, array) are inserted into (by default that at which they fill a
+    solid fraction ``packing`` of it).
 ``insertion_height(floor, stroke)``
     the top (m) below which inserted grains must lie (``inf``: no limit), and whether the grains
     fill the whole height from the floor (under a lid; a cell without a floor: a gas) rather
@@ -30,6 +30,24 @@ never as code of its own in a loop:
     a ConfigError naming the key (the cell's, or ``grain_key``, the largest grains' radius key)
     if grains of ``largest_radius`` (m) do not fit or a periodic side is shorter than twice the
     pair cutoff ``cutoff`` (m).
+``surfaces(stroke, height)``
+    its surfaces as a viewer shows them (``granflow export``, ``granflow animate``): a tuple of
+    ``Surface`` (a name, a polygon mesh or wireframe, and whether it moves with the base) for a
+    base rising to ``stroke`` (m), the walls of an open top drawn up to ``height`` (m, a display
+    height: the exporters take twice the top of the bed). Optional: by default a cell has none
+    (a viewer then shows the grains alone).
+``bounds(stroke, height)``
+    the box a viewer shows as the cell (OVITO's simulation cell): (low corner, high corner) (m),
+    the periodic box along the periodic axes; by default the box around the surfaces (those
+    that move with the base over its stroke), up to ``height`` at least in an open cell, or
+    None without surfaces.
+
+Rules the kernels rely on: the base (at most one wall of pair type grain_base) moves with the
+base, since its work is Σ F u_b dt; a wall of pair type grain_wall is fixed (only the base and a
+lid may move with the base: the work of a moving lid is the one other work the balance counts); a
+primitive's ``near`` returns a bool (the kernel combines the walls' tests with ``|``); its
+``parameter_names`` are labels, only their count and order matter; a wall's name is one line of
+text (messages use it; the kernel's source does not, so sizes in a name do not cost a compile).
 
 Cells register through the ``granflow_cells`` hook; ``granflow.testing.check_cell`` checks a
 cell against this contract.
@@ -76,9 +94,69 @@ class Lid:
         height = self.height if self.moves_with_base else stroke + self.height
         return Wall("the lid", "grain_lid", primitive, (0.0, 0.0, -1.0, -height), self.moves_with_base)
 
+    def surface(self, stroke, outline):
+        """The lid as a ``Surface``: the horizontal polygon ``outline`` (m, (V, 2) x, y) at the
+        lid's height (that when z_b = 0, if it moves with the base)."""
+        height = -self.wall(stroke, None).parameters[3]
+        return polygon("the lid", "lid", outline, height, self.moves_with_base)
+
+    def highest(self, stroke):
+        """The highest height (m) the lid reaches."""
+        return stroke + self.height
+
     def lowest(self, stroke):
         """The lowest height (m) the lid reaches (the base's lowest position is 0)."""
         return self.height if self.moves_with_base else stroke + self.height
+
+
+@attrs.frozen(eq=False)
+class Surface:
+    """One surface of a cell as a viewer shows it: its ``name`` (as its wall's: "the side wall",
+    "the base", "the lid"), a ``key`` naming its files (letters, digits and ``_``: "side_wall",
+    "base"), ``vertices`` (m, a float array (V, 3)) and ``faces`` (a tuple of tuples of vertex
+    indices: polygons, or polylines when ``lines``: a wireframe such as the outline of a
+    periodic box), and whether it ``moves_with_base``: its vertices are then where they are when
+    z_b = 0, and a viewer raises them by z_b(t)."""
+
+    name: str
+    key: str
+    vertices: np.ndarray = attrs.field(converter=lambda v: np.asarray(v, dtype=float).reshape(-1, 3))
+    faces: tuple = attrs.field(converter=lambda faces: tuple(tuple(int(i) for i in face) for face in faces))
+    moves_with_base: bool = False
+    lines: bool = False
+
+    def shifted(self, base_position):
+        """The vertices (m) with the base at ``base_position`` (m): raised by it if the surface
+        moves with the base."""
+        if not self.moves_with_base:
+            return self.vertices
+        return self.vertices + np.array([0.0, 0.0, float(base_position)])
+
+
+def polygon(name, key, outline, z, moves_with_base=False):
+    """A flat horizontal ``Surface``: the polygon of ``outline`` (m, (V, 2) x, y in order) at height ``z`` (m)."""
+    outline = np.asarray(outline, dtype=float)
+    vertices = np.column_stack([outline, np.full(len(outline), float(z))])
+    return Surface(name, key, vertices, (tuple(range(len(outline))),), moves_with_base)
+
+
+def extrusion(name, key, outline, bottom, top, closed=True):
+    """A vertical ``Surface``: the polyline ``outline`` (m, (V, 2) x, y) swept from z = ``bottom``
+    to ``top`` (m), a quadrilateral per segment (the last back to the first if ``closed``)."""
+    outline = np.asarray(outline, dtype=float)
+    n = len(outline)
+    vertices = np.vstack([np.column_stack([outline, np.full(n, float(bottom))]),
+                          np.column_stack([outline, np.full(n, float(top))])])
+    segments = n if closed else n - 1
+    faces = [(k, (k + 1) % n, n + (k + 1) % n, n + k) for k in range(segments)]
+    return Surface(name, key, vertices, faces)
+
+
+def box_outline(name, key, low, high):
+    """The 12 edges of the box from corner ``low`` to ``high`` (m) as a wireframe ``Surface``."""
+    corners = [(x, y, z) for z in (low[2], high[2]) for y in (low[1], high[1]) for x in (low[0], high[0])]
+    edges = [(a, b) for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count("1") == 1]
+    return Surface(name, key, corners, edges, lines=True)
 
 
 class Cell:
@@ -105,12 +183,33 @@ class Cell:
     def lateral(self, radius_max):  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def column_height(self, volume, radius_max, packing):
-        area, _ = self.lateral(radius_max)
-        return volume / (area * packing)
+    def column_height(self, radius, packing):
+        area, _ = self.lateral(float(np.max(radius)))
+        return grain_volume(radius) / (area * packing)
 
     def check(self, largest_radius, cutoff, grain_key):
         """No check beyond the fields' own."""
+
+    def surfaces(self, stroke, height):
+        """None to show (a cell that does not say: the grains alone)."""
+        return ()
+
+    def bounds(self, stroke, height):
+        """The box around the surfaces (``stroke``: those moving with the base over it), up to
+        ``height`` (m) at least in an open cell, the periodic box along periodic axes; None
+        without surfaces and periods."""
+        surfaces = self.surfaces(stroke, height)
+        points = [surface.shifted(z) for surface in surfaces for z in (0.0, stroke)]
+        if not points and not all(self.periods):
+            return None
+        points = np.vstack(points) if points else np.zeros((1, 3))
+        low, high = points.min(axis=0), points.max(axis=0)
+        if self.lid is None and not self.periods[2]:
+            high[2] = max(high[2], height)
+        for k, period in enumerate(self.periods):
+            if period:
+                low[k], high[k] = self.origin[k], self.origin[k] + period
+        return tuple(map(float, low)), tuple(map(float, high))
 
     @property
     def periodic(self):
@@ -154,6 +253,11 @@ def lid_field():
         return None if value is None else structure(Lid, value, path)
 
     return attrs.field(default=None, metadata={"parse": parse, "doc": "a lid closing the cell (none: open top)"})
+
+
+def grain_volume(radius):
+    """(4/3) π Σ r³ (m³) of grains of radii ``radius`` (m, array)."""
+    return 4.0 / 3.0 * math.pi * float(np.sum(np.asarray(radius, dtype=float) ** 3))
 
 
 MAX_LID_FILL = 0.3

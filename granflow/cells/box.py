@@ -2,7 +2,7 @@
 box without base or gravity (a homogeneous granular gas)."""
 import attrs
 
-from granflow.cells.base import AXES, Cell, Wall, lid_field
+from granflow.cells.base import AXES, Cell, Wall, box_outline, extrusion, lid_field, polygon
 from granflow.cells.cylinder import BASE
 from granflow.cells.primitives import Plane
 from granflow.config.fields import boolean, join, parse_number
@@ -60,6 +60,32 @@ class Box(Cell):
                                   (*(-c if c else 0.0 for c in normal), -half)))
         walls += [BASE] if self.base else []
         return tuple(walls + ([self.lid.wall(stroke, Plane)] if self.lid is not None else []))
+
+    def surfaces(self, stroke, height):
+        """The side walls (rectangles from z = 0 to ``height``, or under a lid to its highest
+        position), the base (the rectangle Lx × Ly at z = 0, moving with the base), the lid, and
+        in a periodic box the outline of the periodic box (a wireframe, z from 0 to that top or Lz)."""
+        (lx, ly), top = (0.5 * side for side in self.size[:2]), self._top(stroke, height)
+        names = iter(wall.name for wall in self.walls(stroke) if wall.pair == "grain_wall")  # in this order
+        surfaces = []
+        for k, axis in enumerate(("x", "y")):
+            if axis not in self.periodic:
+                half, other = 0.5 * self.size[k], 0.5 * self.size[1 - k]
+                for side, where in ((-half, "low"), (half, "high")):
+                    ends = [(side, -other), (side, other)] if k == 0 else [(-other, side), (other, side)]
+                    surfaces.append(extrusion(next(names), f"wall_{axis}_{where}", ends, 0.0, top, closed=False))
+        rectangle = [(-lx, -ly), (lx, -ly), (lx, ly), (-lx, ly)]
+        surfaces += [polygon("the base", "base", rectangle, 0.0, moves_with_base=True)] if self.base else []
+        surfaces += [self.lid.surface(stroke, rectangle)] if self.lid is not None else []
+        if self.periodic:
+            surfaces.append(box_outline("the periodic box", "periodic_box", (-lx, -ly, 0.0), (lx, ly, top)))
+        return tuple(surfaces)
+
+    def _top(self, stroke, height):
+        """The top (m) of the walls drawn: Lz, the lid's highest position, or ``height``."""
+        if "z" in self.periodic:
+            return self.size[2]
+        return self.lid.highest(stroke) if self.lid is not None else height
 
     @property
     def periods(self):

@@ -5,13 +5,16 @@ import math
 import attrs
 import numpy as np
 
-from granflow.cells.base import Cell, Wall, lid_field
+from granflow.cells.base import Cell, Wall, extrusion, lid_field, polygon
 from granflow.cells.primitives import Plane, VerticalCylinder
 from granflow.config.fields import boolean, number
 from granflow.errors import ConfigError
 
 BASE = Wall("the base", "grain_base", Plane, (0.0, 0.0, 1.0, 0.0), moves_with_base=True)
 """The flat base z = z_b(t) (shared by the built-in cells)."""
+
+SIDES = 96
+"""Sides of the polygon that stands for the cylinder's circle in its surfaces."""
 
 
 @attrs.frozen
@@ -30,10 +33,27 @@ class Cylinder(Cell):
         walls += [BASE] if self.base else []
         return tuple(walls + ([self.lid.wall(stroke, Plane)] if self.lid is not None else []))
 
+    def surfaces(self, stroke, height):
+        """The side wall (a prism of ``SIDES`` sides on the circle of radius R, vertices on it,
+        from z = 0 to ``height``, or under a lid to the lid's highest position), the base (that
+        polygon at z = 0, moving with the base) and the lid (that polygon at its height), those
+        the cell has."""
+        angle = 2.0 * np.pi * np.arange(SIDES) / SIDES
+        circle = self.radius * np.column_stack([np.cos(angle), np.sin(angle)])
+        top = height if self.lid is None else self.lid.highest(stroke)
+        surfaces = [extrusion("the side wall", "side_wall", circle, 0.0, top)] if self.side_wall else []
+        surfaces += [polygon("the base", "base", circle, 0.0, moves_with_base=True)] if self.base else []
+        return tuple(surfaces + ([self.lid.surface(stroke, circle)] if self.lid is not None else []))
+
+    def bounds(self, stroke, height):
+        """x, y in [−R, R] (walls or not), z from 0 to ``height``, or to the lid's highest position."""
+        top = height if self.lid is None else self.lid.highest(stroke)
+        return (-self.radius, -self.radius, 0.0), (self.radius, self.radius, top)
+
     @property
     def base_area(self):
-        """π R², m²."""
-        return math.pi * self.radius**2
+        """π R², m² (0 without a base)."""
+        return math.pi * self.radius**2 if self.base else 0.0
 
     def lateral(self, radius_max):
         """(π (R − r_max)², draw): a grain of radius r is drawn uniformly within R − r of the axis."""
@@ -44,10 +64,13 @@ class Cylinder(Cell):
 
         return math.pi * (self.radius - radius_max) ** 2, draw
 
-    def column_height(self, volume, radius_max, packing):
-        """V / ((R − r_max)² packing): π times the height of a column of solid fraction
-        ``packing`` (kept so that every existing run inserts the same bed)."""
-        return volume / ((self.radius - radius_max) ** 2 * packing)
+    def column_height(self, radius, packing):
+        """(4/3) Σ r³ / ((R − r_max)² packing): the height at which the grains of radii ``radius``
+        (m) fill a solid fraction ``packing`` of a cylinder of radius R − r_max (π cancels; the sum
+        runs over the distinct radii in this order, so every existing run inserts the same bed)."""
+        sizes, counts = np.unique(radius, return_counts=True)
+        volume = sum(int(n) * (4.0 / 3.0) * float(r) ** 3 for r, n in zip(sizes, counts))
+        return volume / ((self.radius - float(np.max(radius))) ** 2 * packing)
 
     def check(self, largest_radius, cutoff, grain_key):
         if self.side_wall and largest_radius > self.radius:

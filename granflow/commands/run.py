@@ -44,7 +44,8 @@ def summary_lines(summary):
             f"{kind} {_number(summary[f'fraction_type_{kind}'], '.1%')} "
             f"(flux share {_number(summary[f'heat_flux_share_type_{kind}'], '.1%')})"
             for kind in ("I", "II", "extended_II")))
-    of_what = "the base work" if summary.get("total_base_work") else "the dissipated energy"  # a gas: no base work
+    no_base = not math.isfinite(summary.get("mean_base_power_per_area", 0.0))  # a cell without a base: area 0
+    of_what = "the dissipated energy" if no_base else "the base work"
     lines.append(f"energy balance residual = {_number(summary['energy_balance_residual'], '.2e')} of {of_what}")
     return lines
 

@@ -189,7 +189,10 @@ def _check_consistency(config):
               if species.largest_radius is not None]
     if bounds:  # the grains' radii are known (or bounded): do they fit? (checked again on the drawn radii)
         largest, index = max(bounds)
-        config.cell.check(largest, 0.0, config.grains.key(index, "radius"))
+        fixed = [species.radius for species in config.grains.species if isinstance(species.radius, float)]
+        exact = len(fixed) == len(config.grains.species)  # then the pair cutoff is known too
+        cutoff = 2.0 * largest + config.run.skin * min(fixed) if exact else 0.0
+        config.cell.check(largest, cutoff, config.grains.key(index, "radius"))
     for k, diagnostic in enumerate(config.diagnostics):
         if diagnostic.needs_base and "grain_base" not in config.pair_types:
             raise ConfigError(join("diagnostics", str(k)), f"{diagnostic.name} observes the base; the cell has none")

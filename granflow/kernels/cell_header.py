@@ -25,8 +25,8 @@ def cell_header(cell, pair_types):
         cls = wall.primitive
         unpacked = "".join(f", p{k}[{m}]" for m in range(len(cls.parameter_names)))
         shift, speed = ("base_z", "base_u") if wall.moves_with_base else ("0.0", "0.0")
-        lines += [f"# wall {k}: {wall.name} ({cls.__module__}.{cls.__qualname__}, {wall.pair}, "
-                  f"{'moves with the base' if wall.moves_with_base else 'fixed'}), source "
+        lines += [f"# wall {k}: {cls.__module__}.{cls.__qualname__}, {wall.pair}, "  # no name: it may hold sizes
+                  f"{'moves with the base' if wall.moves_with_base else 'fixed'}, source "
                   f"{source_digest(cls.near, cls.contact)}",
                   f"from {cls.__module__} import {cls.__qualname__} as _W{k}_PRIMITIVE"]
         lines += [f"_W{k}_{name} = njit(cache=True, inline='always', error_model='numpy')(_W{k}_PRIMITIVE.{name})"

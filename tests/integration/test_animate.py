@@ -94,3 +94,65 @@ def test_mp4_without_imageio_ffmpeg_says_what_to_install(run_file, tmp_path, cap
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)
     assert main(["animate", str(run_file), "-o", str(tmp_path / "bed.mp4"), "--frames", "0:2"]) == 2
     assert "pip install 'granflow[viewers]'" in capsys.readouterr().err
+
+
+LIDDED_BOX = "cell={type: box, size: [0.03, 0.025], lid: {height: 0.03, moves_with_base: true}}"
+
+
+@pytest.fixture(scope="module")
+def box_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("animate") / "box.nc"
+    assert main(["run", str(CONFIGS / "sheikh2015.yaml"), "-o", str(path), "--set", "run.duration=0.002",
+                 "--set", "run.settle=0", "--set", "output.interval=0.001", "--set", "diagnostics=[]",
+                 "--set", "run.backend=numpy", "--set", LIDDED_BOX]) == 0  # (numba would compile for this cell)
+    return path
+
+
+def test_a_box_shows_its_side_walls_and_a_lid_moving_with_the_base(box_file):
+    """The walls at x = ±15 mm are grey lines where no grain hides them, with background just
+    outside; the walls at y = ±12.5 mm face the viewer and are not drawn; the base and the lid
+    (30 mm above it) are black lines that move with z_b."""
+    with RunFrames(box_file) as run:
+        view = BedView(run)
+        try:
+            for k in (0, 2):
+                frame = run.frame(k)
+                view.draw(frame)
+                image = view.image()[..., :3].astype(int)
+                base = float(frame["base_position"])
+                for z in (base, base + 0.03):
+                    column, row = view.pixel(0.0, z)
+                    assert image[row, column].max() < 60, (k, z)
+                position, radius = np.asarray(frame["position"]), np.asarray(run.layout["radius"])
+                for side in (-0.015, 0.015):
+                    free = [z for z in np.linspace(base + 1e-3, base + 0.029, 40)
+                            if np.all(np.hypot(position[:, 0] - side, position[:, 2] - z) > radius + 1e-3)]
+                    assert free, "grains hide the wall everywhere: choose another frame"
+                    for z in free:
+                        column, row = view.pixel(side, z)
+                        assert 50 < image[row, column].max() < 120 and np.ptp(image[row, column]) < 10, (side, z)
+                        outside = view.pixel(side + np.sign(side) * 0.6e-3, z)[0]
+                        assert image[row, outside].min() > 230, (side, z)
+        finally:
+            view.close()
+    assert view.axis.get_ylim()[1] >= (0.03 + 2.0 * np.sqrt(2.0) * 0.54 / (2.0 * np.pi * 100.0)) * 1e3  # the lid's top
+
+
+def segments(lines):
+    """The segments of ``side_view`` as a sorted list of ((x, z), (x, z)) with sorted ends, mm."""
+    return sorted(tuple(sorted(tuple(round(c * 1e3, 12) for c in end) for end in segment))
+                  for segment in lines.tolist())
+
+
+def test_the_side_view_of_a_surface_is_what_faces_the_viewer_edge_on():
+    from granflow.analysis.animation import side_view
+    from granflow.cells import Box, Cylinder
+
+    wall, base = Cylinder(radius=0.009).surfaces(0.002, 0.05)
+    assert segments(side_view(wall)) == [((-9.0, 0.0), (-9.0, 50.0)), ((9.0, 0.0), (9.0, 50.0))]  # its silhouette
+    assert segments(side_view(base)) == [((-9.0, 0.0), (9.0, 0.0))]
+    surfaces = {s.key: side_view(s) for s in Box(size=(0.03, 0.025), periodic=("x",)).surfaces(0.002, 0.05)}
+    assert set(surfaces) == {"wall_y_low", "wall_y_high", "base", "periodic_box"}
+    assert len(surfaces["wall_y_low"]) == len(surfaces["wall_y_high"]) == 0  # face on: not drawn
+    assert segments(surfaces["periodic_box"]) == [((-15.0, 0.0), (-15.0, 50.0)), ((-15.0, 0.0), (15.0, 0.0)),
+                                                  ((-15.0, 50.0), (15.0, 50.0)), ((15.0, 0.0), (15.0, 50.0))]

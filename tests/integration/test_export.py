@@ -306,3 +306,232 @@ def test_vtk_without_the_vtk_package_says_what_to_install(run_file, tmp_path, ca
     monkeypatch.setitem(sys.modules, "vtkmodules.vtkIOXML", None)
     assert main(["export", str(run_file), "--format", "vtk", "-o", str(tmp_path / "bed.pvd")]) == 2
     assert "pip install 'granflow[viewers]'" in capsys.readouterr().err
+
+
+# Cells other than the open cylinder: a box, a laterally periodic box under a fixed lid, a cylinder
+# under a lid that moves with the base; each cell's surfaces (granflow.cells.Cell.surfaces).
+
+CELL_RUN = ["--set", "run.duration=0.002", "--set", "run.settle=0", "--set", "output.interval=0.001",
+            "--set", "diagnostics=[]", "--set", "run.backend=numpy"]
+"""Three frames, from the numpy reference: a new set of walls would cost the compiled kernel a
+compilation of minutes (its cache is per cell)."""
+BOX = "{type: box, size: [0.03, 0.025]}"
+PERIODIC_BOX = "{type: box, size: [0.03, 0.03], periodic: [x, y], lid: {height: 0.03}}"
+LIDDED = "{radius: 9.0e-3, lid: {height: 0.03, moves_with_base: true}}"
+STROKE = 2.0 * np.sqrt(2.0) * 0.54 / (2.0 * np.pi * 100.0)
+"""The top of the paper's base's travel (m): twice the sine's amplitude √2 v_b / ω."""
+
+
+def make_cell_run(path, cell, *extra):
+    assert main(["run", PAPER, "-o", str(path), *CELL_RUN, "--set", f"cell={cell}", *extra]) == 0
+    return path
+
+
+@pytest.fixture(scope="module")
+def box_run(tmp_path_factory):
+    return make_cell_run(tmp_path_factory.mktemp("box") / "box.nc", BOX)
+
+
+@pytest.fixture(scope="module")
+def periodic_run(tmp_path_factory):
+    return make_cell_run(tmp_path_factory.mktemp("periodic") / "periodic.nc", PERIODIC_BOX)
+
+
+@pytest.fixture(scope="module")
+def lidded_run(tmp_path_factory):
+    return make_cell_run(tmp_path_factory.mktemp("lidded") / "lidded.nc", LIDDED, "--set", "grains.count=20")
+
+
+def export_vtk(run, tmp_path):
+    """Export ``run`` to ParaView; (frames of the run file, [(time, part, file)] of the cell series)."""
+    assert main(["export", str(run), "--format", "vtk", "-o", str(tmp_path / "bed.pvd")]) == 0
+    return frames_of(run), collection(tmp_path / "bed_cell.pvd")
+
+
+def cell_parts(cell, frames):
+    """The cell series' files, frame by frame: [[file of part 0, file of part 1, ...], ...]."""
+    parts = {}
+    for t, part, path in cell:
+        parts.setdefault(t, {})[part] = path
+    assert list(parts) == list(frames["time"])
+    return [[files[part] for part in range(len(files))] for files in parts.values()]
+
+
+def ovito_cell(path):
+    """(cell matrix (3, 4): the three cell vectors then the origin, pbc flags) of frame 0 of an OVITO file."""
+    frame = ovito_frames(path)[0]
+    return np.asarray(frame.cell[...]), tuple(frame.cell.pbc)
+
+
+def test_a_box_shows_its_four_walls_and_its_moving_base(box_run, tmp_path):
+    read = vtk_reader()
+    frames, cell = export_vtk(box_run, tmp_path)
+    parts = cell_parts(cell, frames)
+    assert [path.name for path in parts[0]] == ["wall_x_low.vtp", "wall_x_high.vtp", "wall_y_low.vtp",
+                                                "wall_y_high.vtp", "base_000000.vtp"]
+    assert all(files[:4] == parts[0][:4] for files in parts)  # the walls are written once
+    walls = [read(path)[0] for path in parts[0][:4]]
+    top = walls[0].GetBounds()[5]
+    assert top > 0.0
+    assert [wall.GetBounds() for wall in walls] == [(-0.015, -0.015, -0.0125, 0.0125, 0.0, top),
+                                                    (0.015, 0.015, -0.0125, 0.0125, 0.0, top),
+                                                    (-0.015, 0.015, -0.0125, -0.0125, 0.0, top),
+                                                    (-0.015, 0.015, 0.0125, 0.0125, 0.0, top)]
+    assert all(wall.GetNumberOfPolys() == 1 and wall.GetNumberOfPoints() == 4 for wall in walls)
+    for k, files in enumerate(parts):
+        base, arrays = read(files[4])
+        z = frames["base_position"][k]
+        assert base.GetBounds() == (-0.015, 0.015, -0.0125, 0.0125, z, z) and base.GetNumberOfPolys() == 1
+    matrix, pbc = ovito_cell(export_ovito(box_run, tmp_path))
+    assert pbc == (False, False, False)
+    assert np.array_equal(matrix, [[0.03, 0, 0, -0.015], [0, 0.025, 0, -0.0125], [0, 0, top, 0]])  # as ParaView's walls
+
+
+def export_ovito(run, tmp_path):
+    assert main(["export", str(run), "--format", "ovito", "-o", str(tmp_path / "bed.xyz")]) == 0
+    return tmp_path / "bed.xyz"
+
+
+def test_ovito_knows_a_periodic_box_and_its_image_counts(periodic_run, tmp_path):
+    shutil.copy(periodic_run, tmp_path / "crossing.nc")
+    with netCDF4.Dataset(tmp_path / "crossing.nc", "a") as ds:  # as if grains had crossed faces
+        ds["image"][:, :, :2] = np.random.default_rng(3).integers(-2, 3, size=ds["image"].shape[:2] + (2,))
+        image = ds["image"][:]
+    data, expected = ovito_frames(export_ovito(tmp_path / "crossing.nc", tmp_path)), frames_of(periodic_run)
+    for k, frame in enumerate(data):
+        assert tuple(frame.cell.pbc) == (True, True, False)
+        assert np.array_equal(frame.cell[:, :2], [[0.03, 0.0], [0.0, 0.03], [0.0, 0.0]])  # the periods, exactly
+        assert np.array_equal(frame.cell[:2, 3], [-0.015, -0.015]) and frame.cell[2, 3] == 0.0
+        assert frame.cell[2, 2] == pytest.approx(STROKE + 0.03, rel=1e-12)  # up to the fixed lid
+        same(frame.particles.positions[...], expected["position"][k])
+        assert np.array_equal(frame.particles["image"][...], image[k])
+        low = frame.cell[:, 3]
+        inside = frame.particles.positions[:, :2] - low[:2]
+        assert np.all((inside >= 0.0) & (inside < 0.03))
+
+
+def test_paraview_shows_a_periodic_box_its_base_fixed_lid_and_outline(periodic_run, tmp_path):
+    read = vtk_reader()
+    frames, cell = export_vtk(periodic_run, tmp_path)
+    parts = cell_parts(cell, frames)
+    assert [path.name for path in parts[2]] == ["base_000002.vtp", "lid.vtp", "periodic_box.vtp"]
+    lid, outline = read(parts[0][1])[0], read(parts[0][2])[0]
+    height = STROKE + 0.03
+    assert all(files[1:] == parts[0][1:] for files in parts)  # the fixed lid and the outline: written once
+    assert lid.GetBounds()[:4] == (-0.015, 0.015, -0.015, 0.015)
+    assert lid.GetBounds()[4] == lid.GetBounds()[5] == pytest.approx(height, rel=1e-12)
+    assert outline.GetNumberOfLines() == 12 and outline.GetNumberOfPolys() == 0
+    assert np.allclose(outline.GetBounds(), (-0.015, 0.015, -0.015, 0.015, 0.0, height), rtol=1e-12, atol=0)
+    for k, files in enumerate(parts):
+        base, arrays = read(files[0])
+        assert base.GetBounds()[4] == base.GetBounds()[5] == frames["base_position"][k]
+    _, grains = read(tmp_path / "bed" / "grains_000001.vtp")
+    with netCDF4.Dataset(periodic_run) as ds:
+        assert np.array_equal(grains["image"], ds["image"][1])
+
+
+def test_a_lid_moving_with_the_base_is_drawn_where_it_is(lidded_run, tmp_path):
+    read = vtk_reader()
+    frames, cell = export_vtk(lidded_run, tmp_path)
+    parts = cell_parts(cell, frames)
+    assert [path.name for path in parts[1]] == ["side_wall.vtp", "base_000001.vtp", "lid_000001.vtp"]
+    wall = read(parts[0][0])[0].GetBounds()
+    assert wall[5] == pytest.approx(STROKE + 0.03, rel=1e-12)  # the side wall reaches the lid's highest position
+    assert len({files[0] for files in parts}) == 1
+    with netCDF4.Dataset(lidded_run) as ds:
+        velocity = ds["base_velocity"][:]
+    lids = []
+    for k, files in enumerate(parts):
+        lid, arrays = read(files[2])
+        lids.append(lid.GetBounds()[4])
+        assert lid.GetBounds()[4] == lid.GetBounds()[5] == 0.03 + frames["base_position"][k]
+        assert np.allclose(lid.GetBounds()[:4], [-9e-3, 9e-3, -9e-3, 9e-3], rtol=1e-12)
+        assert np.array_equal(arrays["velocity"][:, 2], np.full(lid.GetNumberOfPoints(), velocity[k]))
+    assert len(set(lids)) == len(lids)  # it moved
+    matrix, pbc = ovito_cell(export_ovito(lidded_run, tmp_path))
+    assert pbc == (False, False, False) and matrix[2, 2] == wall[5]
+    assert np.array_equal(matrix[:2], [[0.018, 0, 0, -0.009], [0, 0.018, 0, -0.009]])
+
+
+def test_the_cylinder_header_is_its_bounding_box_up_to_twice_the_bed(run_file, tmp_path):
+    """The open cylinder's OVITO cell, as before cells provided their surfaces: [−R, R]² × [0, h],
+    h twice the top of the highest grain of the first frame, not periodic."""
+    path = export_ovito(run_file, tmp_path)
+    expected = frames_of(run_file)
+    h = 2.0 * float(np.max(expected["position"][0, :, 2] + expected["grain_radius"]))
+    header = path.read_text().splitlines()[1]
+    assert header.startswith(f'Lattice="0.018 0 0 0 0.018 0 0 0 {h!r}" Origin="-0.009 -0.009 0" pbc="F F F" ')
+    matrix, pbc = ovito_cell(path)
+    assert pbc == (False, False, False) and np.array_equal(matrix, [[0.018, 0, 0, -0.009], [0, 0.018, 0, -0.009],
+                                                                    [0, 0, h, 0]])
+
+
+def with_cell(source, target, cell):
+    """A copy of the run file ``source`` whose config's cell section is ``cell``."""
+    import yaml
+
+    shutil.copy(source, target)
+    with netCDF4.Dataset(target, "a") as ds:
+        config = yaml.safe_load(ds.config)
+        config["cell"] = cell
+        ds.config = yaml.safe_dump(config, sort_keys=False)
+    return target
+
+
+def test_a_cell_that_is_not_installed_leaves_the_grains_alone(run_file, tmp_path, capsys):
+    read = vtk_reader()
+    unknown = with_cell(run_file, tmp_path / "plugin.nc", {"type": "hexagonal_prism", "side": 0.01})
+    data = ovito_frames(export_ovito(unknown, tmp_path))
+    assert len(data) == 11 and data[0].particles.count == 40
+    assert "Lattice=" not in (tmp_path / "bed.xyz").read_text().splitlines()[1]
+    assert main(["export", str(unknown), "--format", "vtk", "-o", str(tmp_path / "bed.pvd")]) == 0
+    assert not (tmp_path / "bed_cell.pvd").exists() and len(collection(tmp_path / "bed.pvd")) == 11
+    assert read(tmp_path / "bed" / "grains_000003.vtp")[0].GetNumberOfPoints() == 40
+    assert main(["animate", str(unknown), "-o", str(tmp_path / "bed.gif"), "--frames", "0:2"]) == 0
+
+
+def test_a_later_export_of_another_cell_leaves_no_stale_frames(lidded_run, box_run, tmp_path):
+    export_vtk(lidded_run, tmp_path)
+    assert (tmp_path / "bed" / "lid_000002.vtp").exists()
+    frames, cell = export_vtk(box_run, tmp_path)
+    assert not list((tmp_path / "bed").glob("lid_*.vtp"))
+    assert {path for _, _, path in cell} <= set((tmp_path / "bed").iterdir())
+
+
+@pytest.mark.parametrize("cell", [BOX, PERIODIC_BOX, LIDDED, "{radius: 9.0e-3}", "{radius: 9.0e-3, side_wall: false}",
+                                  "{type: box, size: [0.03, 0.03, 0.03], periodic: [x, y, z], base: false}",
+                                  "{type: box, size: [0.03, 0.025], periodic: [y], lid: {height: 0.02, "
+                                  "moves_with_base: true}}"])
+def test_a_cell_shows_a_surface_for_each_wall_moving_as_it_does(cell):
+    """Each wall of the cell (``walls``) has a surface of its name moving as it does, its mesh in
+    the cell's box (``bounds``); a periodic box has its outline besides."""
+    import yaml
+
+    from granflow.config.fields import build_component
+
+    built = build_component("cell", {"type": "cylinder", **yaml.safe_load(cell)}, "cell")  # (a type given wins)
+    walls, surfaces = built.walls(STROKE), built.surfaces(STROKE, 0.05)
+    assert ([(s.name, s.moves_with_base) for s in surfaces if not s.lines]
+            == [(w.name, w.moves_with_base) for w in walls])
+    assert [s.name for s in surfaces if s.lines] == (["the periodic box"] if built.periodic else [])
+    low, high = built.bounds(STROKE, 0.05)
+    for surface in surfaces:
+        assert surface.faces and all(0 <= i < len(surface.vertices) for face in surface.faces for i in face)
+        for z in (0.0, STROKE):
+            vertices = surface.shifted(z)
+            assert np.all(vertices >= np.array(low) - 1e-15) and np.all(vertices <= np.array(high) + 1e-15)
+
+
+def test_a_periodic_run_writes_the_same_viewer_outputs_as_it_goes(tmp_path):
+    """output.extra in a periodic box under a lid: frame for frame the files of a later export."""
+    live = tmp_path / "live.nc"
+    extra = (f"output.extra=[{{format: ovito, path: {tmp_path / 'live.xyz'}}}, "
+             f"{{format: vtk, path: {tmp_path / 'live.pvd'}}}]")
+    make_cell_run(live, PERIODIC_BOX, "--set", extra)
+    assert main(["export", str(live), "--format", "ovito", "-o", str(tmp_path / "later.xyz")]) == 0
+    assert (tmp_path / "live.xyz").read_bytes() == (tmp_path / "later.xyz").read_bytes()
+    assert main(["export", str(live), "--format", "vtk", "-o", str(tmp_path / "later.pvd")]) == 0
+    assert ([(t, part, path.name) for t, part, path in collection(tmp_path / "live_cell.pvd")]
+            == [(t, part, path.name) for t, part, path in collection(tmp_path / "later_cell.pvd")])
+    for name in ("grains_000002.vtp", "base_000002.vtp", "lid.vtp", "periodic_box.vtp"):
+        assert (tmp_path / "live" / name).read_bytes() == (tmp_path / "later" / name).read_bytes(), name

@@ -37,7 +37,7 @@ def spinning_cluster(load_paper, backend, tangential="linear_history"):
     thrown at one another with random velocities and spins: every contact is grain–grain."""
     config = load_paper(*frictional_overrides(tangential), f"run.backend={backend}", "run.gravity=0",
                         "cell.side_wall=false", "cell.base=false", "grains.packing=0.35", "run.settle=0",
-                        "driver={type: static}")
+                        "driver={type: static}", "diagnostics=[]")
     simulation = Simulation(config)
     state, rng = simulation.state, np.random.default_rng(7)
     centre = state.position.mean(axis=0)

@@ -3,11 +3,12 @@
 Every fenced code block of the guide whose preceding paragraph starts with a backquoted path
 (``granflow-my-law/setup.cfg`` ...) is a file of the example. The test writes those files out,
 pip-installs the distribution into a directory of its own, and runs granflow in a subprocess that
-has only that directory added to its path: ``granflow plugins`` must list the law and the
-tangential sub-model with their distribution's name, and ``granflow run`` must run the paper's bed
+has only that directory added to its path: ``granflow plugins`` must list the law, the tangential
+sub-model and the cell with their distribution's name, and ``granflow run`` must run the paper's bed
 with the law, on the compiled backend (a fresh kernel cache, so the law is compiled) and on numpy,
-and with the sub-model on grain_base (a frictional run: skipped while ``granflow.simulation`` cannot
-run friction yet).
+with the sub-model on grain_base (a frictional run: skipped while ``granflow.simulation`` cannot
+run friction yet), and the example's own config in the cell on both backends, which must agree.
+The example's conformance tests (``check_cell`` among them) must pass.
 """
 import configparser
 import importlib.util
@@ -31,6 +32,11 @@ SUBMODEL = "overlap_spring"
 """The example tangential sub-model's ``name``."""
 SUBMODEL_CLASS = "granflow_my_law.friction.OverlapSpring"
 SUBMODEL_YAML = f"{{type: {SUBMODEL}, stiffness: 1.0e9, damping: 1.0e-3, friction: 0.5}}"
+CELL = "annulus"
+"""The example cell's ``name``."""
+CELL_CLASS = "granflow_my_law.cell.Annulus"
+CELL_CONFIG = "granflow-my-law/examples/annulus.yaml"
+"""The guide's config of a run in the cell."""
 
 _FENCE = re.compile(r"^```[^\n`]*\n(.*?)^```[ \t]*$", re.S | re.M)
 _PATH = re.compile(r"`([\w.-]+(?:/[\w.-]+)+)`")
@@ -58,7 +64,9 @@ def test_guide_names_every_file_of_the_example():
                           "granflow-my-law/granflow_my_law/__init__.py",
                           "granflow-my-law/granflow_my_law/plugin.py",
                           "granflow-my-law/granflow_my_law/law.py",
-                          "granflow-my-law/granflow_my_law/friction.py"}, sorted(files)
+                          "granflow-my-law/granflow_my_law/friction.py",
+                          "granflow-my-law/granflow_my_law/cell.py", CELL_CONFIG,
+                          "granflow-my-law/tests/test_annulus.py"}, sorted(files)
 
 
 def _offline_build_possible():
@@ -114,6 +122,8 @@ def test_installed_example_is_listed_with_its_distribution(installed, tmp_path):
     assert listed == [[SUBMODEL, distribution, SUBMODEL_CLASS]]
     tangential = lines.index("tangential models:")
     assert tangential < [line.split()[:1] for line in lines].index([SUBMODEL]) < lines.index("rolling models:")
+    assert [line.split() for line in lines if line.split()[:1] == [CELL]] == [[CELL, distribution, CELL_CLASS]]
+    assert lines.index("cells:") < [line.split()[:1] for line in lines].index([CELL]) < lines.index("diagnostics:")
 
 
 @pytest.mark.parametrize("backend, contacts", [
@@ -142,13 +152,50 @@ def test_installed_example_runs_the_paper_bed_from_yaml(installed, tmp_path, bac
 
 
 def test_example_conformance_tests_pass(installed, tmp_path):
-    """The guide's ``tests/test_my_law.py``, run by pytest against the installed distribution."""
+    """The guide's ``tests/test_my_law.py`` and ``tests/test_annulus.py`` (``check_cell`` on the
+    cell, as the installed plugin registers it), run by pytest against the installed distribution."""
     site, _, env = installed
     tests = site.parent / "granflow-my-law" / "tests"
     assert any(tests.glob("test_*.py")), "the guide names no test file of the example"
-    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tests)],
-                            capture_output=True, text=True, env=env, cwd=tmp_path, timeout=240)
+    numba_required = ["-W", "error:granflow.testing:UserWarning"] if importlib.util.find_spec("numba") else []
+    result = subprocess.run([sys.executable, "-m", "pytest", "-v", "-p", "no:cacheprovider", *numba_required,
+                             str(tests)], capture_output=True, text=True, env=env, cwd=tmp_path, timeout=400)
     assert result.returncode == 0, result.stdout + result.stderr
+    assert re.search(r"test_annulus\.py::test_annulus_conforms PASSED", result.stdout), result.stdout
+
+
+def test_installed_example_cell_runs_on_both_backends(installed, tmp_path):
+    """The guide's ``examples/annulus.yaml``, a few thousand steps of fast grains (a frame every
+    ~60 steps): the numpy and the compiled runs (the plugin's primitive compiled into a fresh
+    kernel) agree, the grains touch the new wall, the core, and the file records the cell."""
+    import xarray as xr
+
+    site, _, env = installed
+    config = site.parent / CELL_CONFIG
+    runs = {}
+    for backend in ("numpy", "numba") if importlib.util.find_spec("numba") else ("numpy",):
+        output = tmp_path / f"{backend}.nc"
+        overrides = [arg for override in ["run.duration=1.0e-3", "run.settle=0", "output.interval=2.0e-5",
+                                          "grains.initial_speed=1.0", f"run.backend={backend}"]
+                     for arg in ("--set", override)]
+        result = granflow(env, tmp_path, "run", str(config), "-o", str(output), *overrides)
+        assert re.search(r"steps of dt = \S+ s \((\w+)\)", result.stdout).group(1) == backend, result.stdout
+        with xr.open_dataset(output) as ds:
+            runs[backend] = ds.load()
+    reference = runs["numpy"]
+    cell = yaml.safe_load(reference.attrs["config"])["cell"]
+    assert cell["type"] == CELL
+    steps = 1.0e-3 / reference.attrs["time_step"]
+    assert 2000 < steps < 10_000 and reference.sizes["time"] == 51
+    x, radius = reference["position"].values, reference["grain_radius"].values  # m, (time, grain, xyz) and (grain,)
+    gap = np.hypot(x[..., 0], x[..., 1]) - radius - cell["inner_radius"]  # m, < 0: overlapping the core
+    assert (gap < 0.0).sum() >= 3, "no grain touched the core"
+    assert float(reference["dissipated_energy_grain_wall_normal"]) > 0.0
+    if "numba" in runs:
+        compiled = runs["numba"]["position"].values
+        assert np.abs(compiled - x).max() <= 1e-9 * np.abs(x).max()
+        assert float(runs["numba"]["dissipated_energy_grain_wall_normal"]) == pytest.approx(
+            float(reference["dissipated_energy_grain_wall_normal"]), rel=1e-9)
 
 
 def _friction_not_run_yet():

@@ -100,7 +100,8 @@ class IgnoresShift(Plane):
     @staticmethod
     def contact(x, y, z, vx, vy, vz, radius, shift, speed, normal_x, normal_y, normal_z, offset):
         overlap = offset + radius - (x * normal_x + y * normal_y + z * normal_z)
-        return overlap, normal_x, normal_y, normal_z, -(vx * normal_x + vy * normal_y + vz * normal_z) + speed * normal_z
+        rate = -(vx * normal_x + vy * normal_y + vz * normal_z) + speed * normal_z
+        return overlap, normal_x, normal_y, normal_z, rate
 
 
 class Coupled(VerticalCylinder):
@@ -128,16 +129,14 @@ class UsesDict(VerticalCylinder):
         return (x * x + y * y > reach * reach) | (reach <= 0.0)
 
 
-class IntegerComponent(VerticalCylinder):
-    """Returns the integer 0 as n2: fine on arrays, but on floats (in the kernel) contact is not five floats."""
+class FloatNear(VerticalCylinder):
+    """Its near test gives 1.0 or 0.0, which the kernel cannot join with |."""
 
-    name = "integer_component"
+    name = "float_near"
 
     @staticmethod
-    def contact(x, y, z, vx, vy, vz, radius, shift, speed, cell_radius):
-        rho = np.sqrt(x * x + y * y)
-        o0, o1 = x / rho, y / rho
-        return rho + radius - cell_radius, -o0, -o1, 0, vx * o0 + vy * o1
+    def near(x, y, z, radius, shift, cell_radius):
+        return 0.5 + 0.5 * np.sign(x * x + y * y - (cell_radius - radius) ** 2)
 
 
 class MissingParameter(VerticalCylinder):
@@ -167,7 +166,7 @@ class UsesDictInContact(VerticalCylinder):
 
 
 BROKEN_PRIMITIVES = [(NoComma, "primitive"), (MissingParameter, "elementwise"), (Coupled, "elementwise"),
-                     (IntegerComponent, "elementwise"), (NearMisses, "near"), (NotUnit, "normal"), (Inward, "normal"),
+                     (FloatNear, "elementwise"), (NearMisses, "near"), (NotUnit, "normal"), (Inward, "normal"),
                      (IgnoresShift, "shift"), (WrongRateSign, "rate"), (UsesDict, "numba"),
                      (UsesDictInContact, "numba")]
 
@@ -179,7 +178,7 @@ def test_broken_primitive_fails_the_check_naming_its_flaw(cls, check):
     if issubclass(cls, Plane):
         parameters, region = (0.0, 0.0, 1.0, 0.0), ((-0.01, -0.01, -0.005), (0.01, 0.01, 0.005))
     else:
-        parameters, region = (RADIUS, 0.01)[:len(cls.parameter_names) if cls is not NoComma else 1], AROUND_THE_CYLINDER
+        parameters, region = (RADIUS, 0.01) if cls is MissingParameter else (RADIUS,), AROUND_THE_CYLINDER
     with pytest.raises(ConformanceError, match=f"^{check}: ") as caught:
         check_wall_primitive(cls, parameters, region)
     assert caught.value.check == check and check in PRIMITIVE_CHECKS
@@ -312,14 +311,15 @@ class Mutable(Cell):
 BROKEN_CELLS = [(Mutable(), "fields"), (TwoBases(RADIUS), "walls"), (FixedBase(RADIUS), "walls"),
                 (ShortParameters(RADIUS), "walls"), (NoBaseArea(RADIUS), "base_area"),
                 (Cylinder(RADIUS, lid=Lid(2e-3)), "insertion"), (LateralIgnoresRadius(RADIUS), "lateral"),
-                (WithPrimitive(RADIUS, primitive=NearMisses), "near"), (WithPrimitive(RADIUS, primitive=NotUnit), "normal"),
+                (WithPrimitive(RADIUS, primitive=NearMisses), "near"),
+                (WithPrimitive(RADIUS, primitive=NotUnit), "normal"),
                 (WithPrimitive(RADIUS, primitive=WrongRateSign), "rate"),
                 (PeriodicWithWalls((0.03, 0.03), periodic=("x",)), "periods"),
                 (WrongOrigin((0.03, 0.03), periodic=("x", "y")), "periods"),
                 (Named(RADIUS), "to_dict"), (Untyped(RADIUS), "to_dict")]  # not registered; no type
 
 
-@pytest.mark.parametrize("cell, check", BROKEN_CELLS, ids=[type(cell).__name__ + "-" + check for cell, check in BROKEN_CELLS])
+@pytest.mark.parametrize("cell, check", BROKEN_CELLS, ids=[f"{type(cell).__name__}-{check}" for cell, check in BROKEN_CELLS])
 def test_broken_cell_fails_the_check_naming_its_flaw(cell, check):
     with pytest.raises(ConformanceError, match=f"^{check}: ") as caught:
         check_cell(cell)

@@ -14,8 +14,12 @@ convention wants Å and ps.
 
 Frames are appended as the run goes and flushed, so OVITO can open the file of a running or
 killed run. Numbers are written exactly (shortest round-trip decimal). ``Lattice``/``Origin`` are
-the cylinder's bounding box up to the side wall's display height (non-periodic), fixed for the
-file. The format is a dozen lines of text, written here: ASE's extxyz writer, the reference
+the cell's box (``Cell.bounds``: a cylinder's bounding box, a box's sides, up to the display
+height of an open top or to a lid), fixed for the file, and ``pbc`` says which of its axes are
+periodic: along those the box is the periodic box exactly, the positions are wrapped into it
+and an ``image`` column (OVITO's Periodic Image) gives the periods taken off. A cell that
+cannot be rebuilt, or has no box, gets no ``Lattice`` (OVITO then takes the grains' bounding
+box). The format is a dozen lines of text, written here: ASE's extxyz writer, the reference
 implementation, requires chemical-element species.
 """
 import numpy as np
@@ -37,8 +41,7 @@ class ExtxyzWriter(ViewerWriter):
     def _write(self, frame):
         layout, scene = self.layout, self.scene
         if self.cell is None:  # the box of the first frame, kept: OVITO shows one cell throughout
-            r, height = scene.radius, scene.wall_height(frame["position"], layout["radius"])
-            self.cell = f'Lattice="{2 * r!r} 0 0 0 {2 * r!r} 0 0 0 {height!r}" Origin="{-r!r} {-r!r} 0" pbc="F F F"'
+            self.cell = _lattice(scene.bounds(scene.wall_height(frame["position"], layout["radius"])), scene.periods)
         columns = [("id", "I", 1, self.grain_ids)]
         if "species" in layout:
             columns.append(("species", "S", 1, layout["species"]))
@@ -46,6 +49,8 @@ class ExtxyzWriter(ViewerWriter):
                     ("radius", "R", 1, layout["radius"]), ("mass", "R", 1, layout["mass"])]
         if "angular_velocity" in frame:
             columns.append(("omega", "R", 3, frame["angular_velocity"]))
+        if "image" in frame:
+            columns.append(("image", "I", 3, frame["image"]))
         if layout["replicas"] > 1:
             columns.append(("replica", "I", 1, layout["grain_replica"]))
         self.file.write(f"{layout['grains']}\n{self._comment(frame, columns)}\n")
@@ -60,12 +65,29 @@ class ExtxyzWriter(ViewerWriter):
                   "base_velocity": repr(float(frame["base_velocity"])), "base_phase": scene.phase(t),
                   "run_id": scene.run_id}
         properties = ":".join(f"{name}:{kind}:{width}" for name, kind, width, _ in columns)
-        return " ".join([self.cell, f"Properties={properties}",
+        return " ".join([*([self.cell] if self.cell else []), f"Properties={properties}",
                          *(f"{key}={value}" for key, value in fields.items() if value is not None)])
 
     def close(self):
         if self.file is not None and not self.file.closed:
             self.file.close()
+
+
+def _lattice(bounds, periods):
+    """The header's ``Lattice``, ``Origin`` and ``pbc`` for the box ``bounds`` ((low, high)
+    corners, m; None: no box, "") periodic along the axes of a nonzero period."""
+    if bounds is None:
+        return ""
+    low, high = bounds
+    a, b, c = (float(high[k]) - float(low[k]) for k in range(3))
+    origin = " ".join(_number(x) for x in low)
+    pbc = " ".join("T" if period else "F" for period in periods)
+    return f'Lattice="{a!r} 0 0 0 {b!r} 0 0 0 {c!r}" Origin="{origin}" pbc="{pbc}"'
+
+
+def _number(x):
+    """``x`` written exactly, a zero as ``0``."""
+    return "0" if x == 0 else repr(float(x))
 
 
 def _text(values):

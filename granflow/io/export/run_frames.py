@@ -6,8 +6,8 @@ up to the last sync. ``RunFrames`` reads those frames (in blocks, so a file of a
 in memory), drops a trailing frame that is only partly filled (missing values), and selects
 frames (``parse_frames``) and one replica. Each frame is the dict a run passes to
 ``Writer.write_frame``: ``time`` (s), ``position`` (m, (N, 3)), ``velocity`` (m/s, (N, 3)),
-``base_position`` (m), ``base_velocity`` (m/s), and ``angular_velocity`` (rad/s, (N, 3)) when
-the file has that variable. ``scene`` is the run's cell and base (``granflow.io.export.scene``),
+``base_position`` (m), ``base_velocity`` (m/s), and ``angular_velocity`` (rad/s, (N, 3)) and
+``image`` (periodic image counts, (N, 3), a periodic cell's) when the file has those variables. ``scene`` is the run's cell and base (``granflow.io.export.scene``),
 ``layout`` the one ``granflow.io.layout.output_layout`` gives a
 writer, for the selected grains, plus ``grain`` (their numbers in the file) and, when the file
 has a ``grain_species`` variable (integer codes named by CF ``flag_values``/``flag_meanings``,
@@ -27,6 +27,9 @@ FRAME_FIELDS = ("time", "position", "velocity", "base_position", "base_velocity"
 
 ROTATION = "angular_velocity"
 """Per-frame variable (time, grain, xyz), rad/s, that a run of rotating grains has."""
+
+IMAGE = "image"
+"""Per-frame variable (time, grain, xyz), periodic image counts, that a run in a periodic cell has."""
 
 SPECIES = "grain_species"
 """Per-grain variable (grain) naming each grain's species, if the run has several."""
@@ -108,7 +111,7 @@ class RunFrames:
 
     @property
     def _grain_fields(self):
-        return ("position", "velocity", ROTATION) if ROTATION in self.dataset.variables else ("position", "velocity")
+        return ("position", "velocity", *(name for name in (ROTATION, IMAGE) if name in self.dataset.variables))
 
     def _block(self, indices):
         """The frames ``indices`` (a range), read with one access per variable."""

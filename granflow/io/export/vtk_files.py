@@ -3,22 +3,26 @@
 ``-o bed.pvd`` writes, for each frame k, ``bed/grains_<k>.vtp``: the grains as points (a vertex
 each) with point data ``radius`` (m), ``mass`` (kg), ``velocity`` (m/s), ``speed`` (m/s),
 ``grain`` (number in the run file), and where the run has them ``angular_velocity`` (rad/s),
-``replica`` and ``species`` (an index into the field data ``species_names``); field data
-``TimeValue`` (s, ParaView's time of a lone file), ``base_position`` (m), ``base_velocity`` (m/s)
-and ``base_phase`` (rad, NaN without a period). ``bed.pvd`` indexes them with the frame times.
-The cell goes to ``bed_cell.pvd``: part 0 the side wall (``bed/side_wall.vtp``, written once:
-a cylinder surface of the cell radius from z = 0 to the display height of
-``granflow.io.export.scene``), part 1 the base, a disc at z_b in each frame
-(``bed/base_<k>.vtp``, with point data ``velocity``). A cell without its side wall or base
-leaves out that part. Grains and cell are separate series so that ParaView's Glyph or Point
-Gaussian filter (scale by ``radius``; a Glyph sphere of radius 0.5 needs a scale factor of 2)
-applies to the grains alone.
+``replica``, ``image`` (the periodic image counts of a periodic cell, whose positions are
+wrapped into its box) and ``species`` (an index into the field data ``species_names``); field
+data ``TimeValue`` (s, ParaView's time of a lone file), ``base_position`` (m), ``base_velocity``
+(m/s) and ``base_phase`` (rad, NaN without a period). ``bed.pvd`` indexes them with the frame
+times. The cell goes to ``bed_cell.pvd``: a part per surface of the cell (``Cell.surfaces``, in its
+order, open walls up to the display height of ``granflow.io.export.scene``), a surface that
+moves with the base (the base, a lid moving with it) written in each frame at z_b
+(``bed/<key>_<k>.vtp``, with point data ``velocity``), a fixed one once (``bed/<key>.vtp``): for
+the cylinder part 0 the side wall (``side_wall.vtp``), part 1 the base (``base_<k>.vtp``), part 2
+the lid; for a box its walls, base and lid, and in a periodic box the outline of the periodic box
+(lines). A cell without surfaces (or one that cannot be rebuilt) has no ``bed_cell.pvd``. Grains
+and cell are separate series so that ParaView's Glyph or Point Gaussian filter (scale by
+``radius``; a Glyph sphere of radius 0.5 needs a scale factor of 2) applies to the grains alone.
 
 The .vtp files are written by VTK's own ``vtkXMLPolyDataWriter`` (the ``vtk`` package, extra
-``viewers``; binary, appended), the meshes made by its ``vtkRegularPolygonSource`` and
-``vtkLinearExtrusionFilter``; the .pvd index is ``granflow.io.export.pvd``.
+``viewers``; binary, appended), the meshes those of the cell's surfaces; the .pvd index is
+``granflow.io.export.pvd``.
 """
 import math
+import re
 
 import numpy as np
 
@@ -26,8 +30,8 @@ from granflow.errors import InputError
 from granflow.io.export.pvd import PvdIndex
 from granflow.io.export.viewer_writer import ViewerWriter
 
-SIDES = 96
-"""Sides of the polygon that stands for the cell's circle."""
+FRAME_FILE = re.compile(r".+_[0-9]{6}\.vtp")
+"""A file of one frame (``grains_<k>.vtp``, ``<surface key>_<k>.vtp``) of an earlier output."""
 
 
 class VtkWriter(ViewerWriter):
@@ -41,16 +45,12 @@ class VtkWriter(ViewerWriter):
         self.vtk = _vtk()
         self.folder = self.path.with_suffix("")
         self.folder.mkdir(exist_ok=True)
-        for stale in (*self.folder.glob("grains_*.vtp"), *self.folder.glob("base_*.vtp")):
-            stale.unlink()  # frames of an earlier, longer output
+        for stale in self.folder.glob("*_*.vtp"):
+            if FRAME_FILE.fullmatch(stale.name):
+                stale.unlink()  # frames of an earlier, longer output
         self.grains_index = PvdIndex(self.path)
-        scene = self.scene
-        self.cell_index = (PvdIndex(self.path.with_name(f"{self.path.stem}_cell.pvd"))
-                           if scene.side_wall or scene.base else None)
-        self.indices = tuple(index for index in (self.grains_index, self.cell_index) if index is not None)
-        self.wall = None
-        self.disc = self._circle()
-        self.disc.GeneratePolylineOff()
+        self.cell_index, self.surfaces, self.fixed = None, None, {}
+        self.indices = (self.grains_index,)
         self.writer = self.vtk.vtkXMLPolyDataWriter()
         self.writer.SetDataModeToAppended()
         self.writer.EncodeAppendedDataOff()
@@ -60,17 +60,24 @@ class VtkWriter(ViewerWriter):
         grains = self.folder / f"grains_{k:06d}.vtp"
         self._save(self._grains(frame), grains)
         self.grains_index.add(t, [grains])
+        if self.surfaces is None:  # the first frame sets the display height of open walls
+            self.surfaces = scene.surfaces(scene.wall_height(frame["position"], self.layout["radius"]))
+            self.keys = _file_keys(self.surfaces)
+            if self.surfaces:
+                self.cell_index = PvdIndex(self.path.with_name(f"{self.path.stem}_cell.pvd"))
+                self.indices = (self.grains_index, self.cell_index)
         if self.cell_index is None:
             return
         parts = []
-        if scene.side_wall:
-            if self.wall is None:
-                self.wall = self.folder / "side_wall.vtp"
-                self._save(self._side_wall(scene.wall_height(frame["position"], self.layout["radius"])), self.wall)
-            parts.append(self.wall)
-        if scene.base:
-            parts.append(self.folder / f"base_{k:06d}.vtp")
-            self._save(self._base(frame), parts[-1])
+        for surface, key in zip(self.surfaces, self.keys):
+            if surface.moves_with_base:
+                parts.append(self.folder / f"{key}_{k:06d}.vtp")
+                self._save(self._surface(surface, frame), parts[-1])
+            else:
+                if key not in self.fixed:
+                    self.fixed[key] = self.folder / f"{key}.vtp"
+                    self._save(self._surface(surface, frame), self.fixed[key])
+                parts.append(self.fixed[key])
         self.cell_index.add(t, parts)
 
     def _grains(self, frame):
@@ -90,6 +97,8 @@ class VtkWriter(ViewerWriter):
                   "speed": np.linalg.norm(velocity, axis=1), "grain": self.grain_ids}
         if "angular_velocity" in frame:
             fields["angular_velocity"] = frame["angular_velocity"]
+        if "image" in frame:
+            fields["image"] = frame["image"]
         if layout["replicas"] > 1:
             fields["replica"] = layout["grain_replica"]
         if "species" in layout:
@@ -104,36 +113,26 @@ class VtkWriter(ViewerWriter):
             polydata.GetFieldData().AddArray(self._array(name, [float(value)]))
         return polydata
 
-    def _side_wall(self, height):
-        """The side wall: the cell's circle at z = 0 extruded to ``height`` (m), open at both ends."""
-        circle = self._circle()
-        circle.GeneratePolygonOff()
-        extrusion = self.vtk.vtkLinearExtrusionFilter()
-        extrusion.SetInputConnection(circle.GetOutputPort())
-        extrusion.SetExtrusionTypeToVectorExtrusion()
-        extrusion.SetVector(0.0, 0.0, height)
-        extrusion.CappingOff()
-        extrusion.Update()
-        return extrusion.GetOutput()
-
-    def _circle(self):
-        """A source of the cell's circle (a polygon of ``SIDES`` sides, double precision) at z = 0."""
-        circle = self.vtk.vtkRegularPolygonSource()
-        circle.SetNumberOfSides(SIDES)
-        circle.SetRadius(self.scene.radius)
-        circle.SetOutputPointsPrecision(self.vtk.vtkAlgorithm.DOUBLE_PRECISION)
-        return circle
-
-    def _base(self, frame):
-        """The base of ``frame``: a disc of the cell radius at z_b, moving at u_b."""
-        self.disc.SetCenter(0.0, 0.0, float(frame["base_position"]))
-        self.disc.Update()
-        base = self.vtk.vtkPolyData()
-        base.DeepCopy(self.disc.GetOutput())
-        velocity = np.zeros((base.GetNumberOfPoints(), 3))
-        velocity[:, 2] = float(frame["base_velocity"])
-        base.GetPointData().AddArray(self._array("velocity", velocity))
-        return base
+    def _surface(self, surface, frame):
+        """``surface`` (a ``granflow.cells.base.Surface``) as vtkPolyData: its polygons (or lines) at
+        the base position of ``frame``; one that moves with the base has point data ``velocity``
+        (0, 0, u_b)."""
+        vtk = self.vtk
+        polydata = vtk.vtkPolyData()
+        points = vtk.vtkPoints()
+        points.SetData(self._array("points", surface.shifted(frame["base_position"])))
+        polydata.SetPoints(points)
+        cells = vtk.vtkCellArray()
+        offsets = np.cumsum([0, *(len(face) for face in surface.faces)])
+        connectivity = np.fromiter((i for face in surface.faces for i in face), dtype=np.int64, count=offsets[-1])
+        cells.SetData(vtk.numpy_to_vtkIdTypeArray(offsets, deep=True),
+                      vtk.numpy_to_vtkIdTypeArray(connectivity, deep=True))
+        (polydata.SetLines if surface.lines else polydata.SetPolys)(cells)
+        if surface.moves_with_base:
+            velocity = np.zeros((len(surface.vertices), 3))
+            velocity[:, 2] = float(frame["base_velocity"])
+            polydata.GetPointData().AddArray(self._array("velocity", velocity))
+        return polydata
 
     def _array(self, name, values):
         array = self.vtk.numpy_to_vtk(np.ascontiguousarray(values), deep=True)
@@ -158,6 +157,20 @@ class VtkWriter(ViewerWriter):
             index.close()
 
 
+def _file_keys(surfaces):
+    """The name of each surface's files: its ``key``, other characters than letters, digits and
+    ``_`` replaced by ``_``, numbered (``_2``, …) where it repeats an earlier one or is ``grains``."""
+    keys = []
+    for surface in surfaces:
+        key = re.sub(r"\W", "_", surface.key, flags=re.ASCII) or "surface"
+        unique, n = key, 1
+        while unique in keys or unique == "grains":
+            n += 1
+            unique = f"{key}_{n}"
+        keys.append(unique)
+    return keys
+
+
 def _vtk():
     """The VTK classes the writer uses, as one namespace; InputError if vtk is not installed."""
     from types import SimpleNamespace
@@ -166,12 +179,9 @@ def _vtk():
         from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
         from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
         from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-        from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
-        from vtkmodules.vtkFiltersModeling import vtkLinearExtrusionFilter
-        from vtkmodules.vtkFiltersSources import vtkRegularPolygonSource
         from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
     except ImportError:
         raise InputError("the vtk output needs the vtk package: pip install 'granflow[viewers]'") from None
     return SimpleNamespace(**{cls.__name__: cls for cls in (
-        numpy_to_vtk, numpy_to_vtkIdTypeArray, vtkPoints, vtkStringArray, vtkCellArray, vtkPolyData, vtkAlgorithm,
-        vtkLinearExtrusionFilter, vtkRegularPolygonSource, vtkXMLPolyDataWriter)})
+        numpy_to_vtk, numpy_to_vtkIdTypeArray, vtkPoints, vtkStringArray, vtkCellArray, vtkPolyData,
+        vtkXMLPolyDataWriter)})

@@ -29,15 +29,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     for p in range(pair_count):
         i = first[p]
         j = second[p]
-        d0 = x[3 * i] - x[3 * j]
-        d1 = x[3 * i + 1] - x[3 * j + 1]
-        d2 = x[3 * i + 2] - x[3 * j + 2]
-        if PERIODIC_X:  # the nearest images (positions are unwrapped)
-            d0 = minimum_image(d0, constants.period[0])
-        if PERIODIC_Y:
-            d1 = minimum_image(d1, constants.period[1])
-        if PERIODIC_Z:
-            d2 = minimum_image(d2, constants.period[2])
+        d0, d1, d2 = pair_displacement(x, i, j, constants.period)  # nearest images: positions are unwrapped
         dist2 = d0 * d0 + d1 * d1 + d2 * d2
         reach = radius[i] + radius[j]
         if dist2 >= reach * reach * TOUCH_MARGIN:  # surely apart: skip the sqrt
@@ -109,7 +101,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     out[OUT_WORST] = worst
 
 
-@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, totals, log, worst):
     """Grain i against a wall of the cell at time t (s): ``contact`` is the wall primitive's
     (overlap, n0, n1, n2, rate) (overlap ≤ 0: apart); ``wall`` = (kind, slot, k, moves, speed,
@@ -117,7 +109,9 @@ def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, total
     walls of that type and among all, whether it moves with the base, its vertical speed (m/s)
     and the base's (m/s). Adds the force, the torque, the losses and the stored energy, logs the
     base's episodes and a moving lid's force; returns the largest overlap ratio so far
-    (``worst``; ``out`` names its contact)."""
+    (``worst``; ``out`` names its contact). Not inlined by numba: every wall calls one compiled
+    function (inlining it per wall multiplied the compile time by the walls; LLVM still inlines
+    where it pays)."""
     overlap, n0, n1, n2, rate = contact
     kind, slot, k, moves, speed, base_u = wall
     n, r, species, dt = grains.radius.shape[0], grains.replica[i], grains.species[i], constants.dt

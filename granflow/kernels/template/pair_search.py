@@ -64,12 +64,8 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
                     j = head[((replica[i] * dims[0] + cx) * dims[1] + cy) * dims[2] + cz]
                     while j >= 0:
                         if j > i:
-                            d2 = 0.0
-                            for k in range(3):
-                                d = x[3 * i + k] - x[3 * j + k]
-                                if period[k] > 0.0:
-                                    d = minimum_image(d, period[k])
-                                d2 += d * d
+                            d0, d1, d2 = pair_displacement(x, i, j, period)
+                            d2 = d0 * d0 + d1 * d1 + d2 * d2
                             reach = radius[i] + radius[j] + skin
                             if d2 < reach * reach:
                                 m = found  # insertion sort: a grain has few partners
@@ -85,6 +81,22 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
                 second[count] = partners[m]
             count += 1
     return count if count <= first.shape[0] else -count
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def pair_displacement(x, i, j, period):
+    """x_i − x_j (m) of the flat positions x, between nearest images along the periodic axes of
+    ``period`` (m; the header's ``PERIODIC_X``/``_Y``/``_Z`` say which: numba prunes the rest)."""
+    d0 = x[3 * i] - x[3 * j]
+    d1 = x[3 * i + 1] - x[3 * j + 1]
+    d2 = x[3 * i + 2] - x[3 * j + 2]
+    if PERIODIC_X:
+        d0 = minimum_image(d0, period[0])
+    if PERIODIC_Y:
+        d1 = minimum_image(d1, period[1])
+    if PERIODIC_Z:
+        d2 = minimum_image(d2, period[2])
+    return d0, d1, d2
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
