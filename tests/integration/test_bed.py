@@ -11,7 +11,7 @@ from tests.conftest import CONFIGS
 
 ELASTIC_FREE_GRAINS = ("contacts.grain_grain={type: hertz, stiffness: 1.47e7, reference_velocity: 0.54}",
                        "run.gravity=0", "cell.side_wall=false", "cell.base=false", "grains.packing=0.35",
-                       "grains.initial_speed=0.5", "run.settle=0")
+                       "grains.initial_speed=0.5", "run.settle=0", "diagnostics=[]")
 
 
 def test_elastic_free_grains_conserve_energy_and_momentum(load_bed, tmp_path):

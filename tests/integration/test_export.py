@@ -339,7 +339,7 @@ def periodic_run(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def lidded_run(tmp_path_factory):
-    return make_cell_run(tmp_path_factory.mktemp("lidded") / "lidded.nc", LIDDED, "--set", "grains.count=20")
+    return make_cell_run(tmp_path_factory.mktemp("lidded") / "lidded.nc", LIDDED, "--set", "grains.count=15")
 
 
 def export_vtk(run, tmp_path):

@@ -11,8 +11,9 @@ from granflow.contact.material import effective_modulus
 from granflow.simulation import Simulation
 from tests.integration.test_friction import frictional_overrides
 
-FREE = ["run.gravity=0", "cell.side_wall=false", "cell.base=false", "run.settle=0", "driver={type: static}"]
-"""No gravity, no side wall, no base."""
+FREE = ["run.gravity=0", "cell.side_wall=false", "cell.base=false", "run.settle=0", "driver={type: static}",
+        "diagnostics=[]"]
+"""No gravity, no side wall, no base (and so no diagnostic of the base)."""
 PAIR_TYPES = ("grain_grain", "grain_wall", "grain_base")
 SPEED = 0.5
 """Approach speed of the head-on impact, m/s."""
