@@ -50,15 +50,15 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
     for i in range(n):
         found = 0
         for dx in range(-1, 2):
-            cx = neighbour_cell(cell_of[3 * i] + dx, dx, dims[0], period[0] > 0.0)
+            cx = neighbour_cell(cell_of[3 * i] + dx, dx, dims[0], PERIODIC_X)
             if cx < 0:
                 continue
             for dy in range(-1, 2):
-                cy = neighbour_cell(cell_of[3 * i + 1] + dy, dy, dims[1], period[1] > 0.0)
+                cy = neighbour_cell(cell_of[3 * i + 1] + dy, dy, dims[1], PERIODIC_Y)
                 if cy < 0:
                     continue
                 for dz in range(-1, 2):
-                    cz = neighbour_cell(cell_of[3 * i + 2] + dz, dz, dims[2], period[2] > 0.0)
+                    cz = neighbour_cell(cell_of[3 * i + 2] + dz, dz, dims[2], PERIODIC_Z)
                     if cz < 0:
                         continue
                     j = head[((replica[i] * dims[0] + cx) * dims[1] + cy) * dims[2] + cz]
