@@ -10,7 +10,7 @@ PAIR_TYPES = ("grain_grain", "grain_wall", "grain_base", "grain_lid")
 """Every pair type: grain–grain, then a grain and each kind of surface of the cell
 (``granflow.cells.SURFACE_PAIR_TYPES``)."""
 DEFAULT_GRAVITY = 9.81
-"""m s-2, down: ``run.gravity`` when the config leaves it out, unless the cell is periodic in z."""
+"""m s-2, down: ``run.gravity: auto`` (its default), unless the cell is periodic in z."""
 
 
 @attrs.frozen
@@ -22,8 +22,8 @@ class RunSection:
     settle: float = number(0.0, doc="settling time before the measurement, s (not in the summaries)", minimum=0)
     dt: object = number("auto", doc="time step in s, or 'auto' (t_c/100 of the stiffest pair type)",
                         minimum=0, exclusive_minimum=True, keyword="auto")
-    gravity: float = number(None, doc="gravitational acceleration (down), m s-2 (default 9.81; 0 in a cell periodic "
-                                      "in z, which has no floor)", minimum=0, optional=True)
+    gravity: float = number("auto", doc="gravitational acceleration (down), m s-2, or 'auto': 9.81, or 0 in a cell "
+                                        "periodic in z, which has no floor", minimum=0, keyword="auto")
     backend: str = choice(("auto", "numba", "numpy"), "auto",
                           doc="step loop: numba (compiled), numpy (reference), auto (numba if installed)")
     max_overlap: float = number(0.05, doc="largest allowed overlap as a share of the contact's smaller grain radius",
@@ -155,7 +155,7 @@ def _driver_and_gravity(top, present, registry):
         driver = build_component("driver", {"type": "static"}, "driver", registry)
     floorless = top.cell.periods[2] > 0.0
     gravity = top.run.gravity
-    if gravity is None:
+    if gravity == "auto":
         gravity = 0.0 if floorless else DEFAULT_GRAVITY
     elif floorless and gravity != 0.0:
         raise ConfigError("run.gravity", f"must be 0 in a cell periodic in z (it has no floor), got {gravity!r}")
