@@ -1,7 +1,7 @@
 """The cell's part of the generated kernel header: its periodic axes and its walls.
 
 Each wall's primitive (``granflow.cells.primitives``) is compiled into the kernel as a contact
-law is, and the walls are unrolled in the cell's order into ``near_walls`` and
+law is, and the walls are unrolled in the cell's order into ``mark_near`` and
 ``wall_contacts``, which the template's ``forces`` calls per grain (``wall_contact`` there does
 the pair-type's physics). The walls' parameters are data (``Constants.walls``), so cells that
 differ only in their sizes share one compiled kernel.
@@ -13,7 +13,7 @@ def cell_header(cell, pair_types):
     """The cell part of the kernel header, for ``cell`` = (walls, periods) and the kernel's
     ``pair_types`` ((tag, pair type), a surface pair type's ``kind`` its index): ``PERIODIC_X``/``_Y``/``_Z`` (constants: numba prunes the
     minimum-image branches of a cell without periods), each wall primitive's compiled ``near``
-    and ``contact``, and the generated ``near_walls`` (may grain i touch some wall?) and
+    and ``contact``, and the generated ``mark_near`` (which grains may touch some wall?) and
     ``wall_contacts`` (grain i's contact with every wall, in the cell's order, through the
     template's ``wall_contact``). A wall's parameters are row k of ``Constants.walls``."""
     walls, periods = cell
@@ -31,7 +31,8 @@ def cell_header(cell, pair_types):
                   f"from {cls.__module__} import {cls.__qualname__} as _W{k}_PRIMITIVE"]
         lines += [f"_W{k}_{name} = njit(cache=True, inline='always', error_model='numpy')(_W{k}_PRIMITIVE.{name})"
                   for name in ("near", "contact")]
-        near.append(f"_W{k}_near(px, py, pz, radius, {shift}{unpacked})")
+        near.append(f"_W{k}_near(px, py, pz, r, {shift}" + "".join(f", w{k}_{m}" for m in range(len(cls.parameter_names)))
+                    + ")")
         body += [f"    p{k} = walls[{k}]",
                  f"    if _W{k}_near(px, py, pz, radius, {shift}{unpacked}):",
                  f"        contact = _W{k}_contact(px, py, pz, vx, vy, vz, radius, {shift}, {speed}{unpacked})",
@@ -42,10 +43,14 @@ def cell_header(cell, pair_types):
                  "worst)"]
         slots[wall.pair] += 1
     decorator = "@njit(cache=True, inline='always', error_model='numpy', _nrt=False)"
-    lines += [decorator, "def near_walls(px, py, pz, radius, base_z, walls):",
-              '    """Whether a grain of radius (m) at (px, py, pz) (m) may touch some wall."""',
-              *(f"    p{k} = walls[{k}]" for k in range(len(walls))),
-              f"    return {' | '.join(near) if near else 'False'}",
+    lines += [decorator, "def mark_near(x, radius, touching, base_z, walls, near):",
+              '    """near[i]: whether grain i (positions x, flat, m; radii m) may touch some wall or is in',
+              '    a base episode (``touching``); the walls\' parameters are read once, before the loop."""',
+              *(f"    w{k}_{m} = walls[{k}, {m}]" for k, wall in enumerate(walls)
+                for m in range(len(wall.primitive.parameter_names))),
+              "    for i in range(radius.shape[0]):",
+              "        px, py, pz, r = x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i]",
+              f"        near[i] = {' | '.join([*near, '(touching[i] != 0)'])}",
               decorator,
               "def wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst):",
               '    """Grain i\'s contact with each wall; returns the largest overlap ratio so far."""',

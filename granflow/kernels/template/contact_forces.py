@@ -11,7 +11,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
 
     ``pairs`` is the current ``PairList`` (its ``counts[0]`` pairs); ``scratch.plus`` and
     ``scratch.minus`` must be zero on entry and are left zero. The per-grain work runs in flat
-    loops that vectorise; only grains that may touch a wall (the header's ``near_walls``), are
+    loops that vectorise; only grains that may touch a wall (the header's ``mark_near``), are
     still in a base episode or hold a wall history take the branchy path (``wall_contacts``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
@@ -81,10 +81,9 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             - per_replica[r, POWER_SPLIT + 2]
     for e in range(3 * n):  # plus becomes the total force (N)
         plus[e] = 0.0 + (plus[e] - minus[e])
-    touching, walls = log.touching, constants.walls
-    for i in range(n):
-        near[i] = near_walls(x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i], base_z, walls) | (touching[i] != 0)
-        if SURFACE_FRICTION:  # a grain whose wall history must be released
+    mark_near(x, radius, log.touching, base_z, constants.walls, near)
+    if SURFACE_FRICTION:
+        for i in range(n):  # a grain whose wall history must be released
             near[i] = near[i] | holds_wall_history(grains, i, n)
     for i in range(n):
         if near[i]:
