@@ -58,6 +58,7 @@ from typing import ClassVar
 import attrs
 import numpy as np
 
+from granflow.cells.primitives import Plane
 from granflow.config.fields import boolean, number
 from granflow.errors import ConfigError
 
@@ -89,16 +90,15 @@ class Lid:
                            minimum=0, exclusive_minimum=True)
     moves_with_base: bool = boolean(False, doc="whether the lid moves with the base (else it is fixed)")
 
-    def wall(self, stroke, primitive):
-        """The lid as a ``Wall`` (a downward plane ``primitive``) for a base rising to ``stroke`` (m)."""
-        height = self.height if self.moves_with_base else stroke + self.height
-        return Wall("the lid", "grain_lid", primitive, (0.0, 0.0, -1.0, -height), self.moves_with_base)
+    def wall(self, stroke):
+        """The lid as a ``Wall`` (a downward plane at ``lowest(stroke)``, shifted by z_b when it
+        moves with the base) for a base rising to ``stroke`` (m)."""
+        return Wall("the lid", "grain_lid", Plane, (0.0, 0.0, -1.0, -self.lowest(stroke)), self.moves_with_base)
 
     def surface(self, stroke, outline):
         """The lid as a ``Surface``: the horizontal polygon ``outline`` (m, (V, 2) x, y) at the
         lid's height (that when z_b = 0, if it moves with the base)."""
-        height = -self.wall(stroke, None).parameters[3]
-        return polygon("the lid", "lid", outline, height, self.moves_with_base)
+        return polygon("the lid", "lid", outline, self.lowest(stroke), self.moves_with_base)
 
     def highest(self, stroke):
         """The highest height (m) the lid reaches."""

@@ -59,7 +59,7 @@ class Box(Cell):
                 walls.append(Wall(f"the wall at {axis} = {half:g} m", "grain_wall", Plane,
                                   (*(-c if c else 0.0 for c in normal), -half)))
         walls += [BASE] if self.base else []
-        return tuple(walls + ([self.lid.wall(stroke, Plane)] if self.lid is not None else []))
+        return tuple(walls + ([self.lid.wall(stroke)] if self.lid is not None else []))
 
     def surfaces(self, stroke, height):
         """The side walls (rectangles from z = 0 to ``height``, or under a lid to its highest

@@ -31,7 +31,7 @@ class Cylinder(Cell):
     def walls(self, stroke):
         walls = [Wall("the side wall", "grain_wall", VerticalCylinder, (self.radius,))] if self.side_wall else []
         walls += [BASE] if self.base else []
-        return tuple(walls + ([self.lid.wall(stroke, Plane)] if self.lid is not None else []))
+        return tuple(walls + ([self.lid.wall(stroke)] if self.lid is not None else []))
 
     def surfaces(self, stroke, height):
         """The side wall (a prism of ``SIDES`` sides on the circle of radius R, vertices on it,
