@@ -15,6 +15,8 @@ import netCDF4  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
 
+from granflow.io.netcdf_lock import LOCK  # noqa: E402
+
 TYPE_COLOURS = ("tab:blue", "tab:orange", "tab:red")
 """Colours of collision types I, II and extended II."""
 
@@ -29,7 +31,7 @@ def plot_single_particle(path_nc, out_dir):
     """Draw every figure from the netCDF file ``path_nc`` into ``out_dir``; returns the PNG paths."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    with netCDF4.Dataset(path_nc) as ds:
+    with LOCK, netCDF4.Dataset(path_nc) as ds:
         ds.set_auto_mask(False)
         conventions = [str(name) for name in ds["convention"][:]]
         paths = [plot_trajectories(ds, conventions, out_dir / "single_particle_trajectories.png"),

@@ -11,6 +11,7 @@ import numpy as np
 
 from granflow.errors import InputError
 from granflow.io.base import Writer
+from granflow.io.netcdf_lock import LOCK
 from granflow.io.netcdf_reader import read_dataset
 
 FRAME_VARIABLES = {
@@ -70,6 +71,12 @@ class NetcdfWriter(Writer):
         """Create the run file ``path`` (see ``check_output_path``: only a granflow run output is
         replaced); InputError if it cannot be written."""
         check_output_path(path)
+        with LOCK:
+            self.dataset = self._create(path, layout)
+
+    @staticmethod
+    def _create(path, layout):
+        """The new run file ``path`` with its dimensions, variables and attributes, synced."""
         try:
             ds = netCDF4.Dataset(path, "w", format="NETCDF3_64BIT_OFFSET")
         except OSError as exc:
@@ -103,12 +110,17 @@ class NetcdfWriter(Writer):
                                "flag_meanings": " ".join(layout["species_names"])})
         ds.setncatts(layout["attributes"])
         ds.sync()
-        self.dataset = ds
+        return ds
 
     def reopen(self, path, frames, run_id):
         """Open the run file ``path`` to continue after its first ``frames`` frames (the frames
         written after the checkpoint are written again, identically); InputError unless it is
         the file of the run ``run_id`` (its ``run_id`` attribute) with at least that many frames."""
+        with LOCK:
+            self.dataset, self.frames = self._reopen(path, frames, run_id), frames
+
+    @staticmethod
+    def _reopen(path, frames, run_id):
         try:
             ds = netCDF4.Dataset(path, "a")
         except OSError as exc:
@@ -122,27 +134,29 @@ class NetcdfWriter(Writer):
                    else "the file has no run_id")
             raise InputError(f"{path}: the checkpoint does not belong to this file ({why}); "
                              f"run without --resume to start afresh")
-        self.dataset, self.frames = ds, frames
+        return ds
 
     def write_frame(self, frame):
         ds, k = self.dataset, self.frames
         optional = (*ROTATION_VARIABLES, *PERIODIC_VARIABLES, *LID_VARIABLES)
-        for name in (*FRAME_VARIABLES, *(name for name in optional if name in ds.variables)):
-            target = ds[name]
-            target[k] = np.reshape(frame[name], target.shape[1:])  # one replica: (1,) -> scalar
+        with LOCK:
+            for name in (*FRAME_VARIABLES, *(name for name in optional if name in ds.variables)):
+                target = ds[name]
+                target[k] = np.reshape(frame[name], target.shape[1:])  # one replica: (1,) -> scalar
+            ds.sync()
         self.frames += 1
-        ds.sync()
 
     def write_summary(self, variables):
-        write_variables(self.dataset, variables)
-        self.dataset.sync()
+        with LOCK:
+            write_variables(self.dataset, variables)
+            self.dataset.sync()
 
     def write_dataset(self, path, variables, attributes):
         """A netCDF-4 file of ``variables`` (text values allowed), written to ``path``.part and
         renamed, so a reader never sees half a file."""
         partial = f"{path}.part"
         try:
-            with netCDF4.Dataset(partial, "w", format="NETCDF4") as ds:
+            with LOCK, netCDF4.Dataset(partial, "w", format="NETCDF4") as ds:
                 ds.setncatts(attributes)
                 write_variables(ds, variables)
             os.replace(partial, path)
@@ -153,12 +167,13 @@ class NetcdfWriter(Writer):
         return read_dataset(path, names)
 
     def add_attributes(self, path, attributes):
-        with netCDF4.Dataset(path, "a") as ds:
+        with LOCK, netCDF4.Dataset(path, "a") as ds:
             ds.setncatts(attributes)
 
     def close(self):
-        if self.dataset is not None and self.dataset.isopen():
-            self.dataset.close()
+        with LOCK:
+            if self.dataset is not None and self.dataset.isopen():
+                self.dataset.close()
 
 
 def check_output_path(path):

@@ -4,6 +4,7 @@ uses (``granflow.io.result_files``) can read files too."""
 import netCDF4
 
 from granflow.errors import InputError
+from granflow.io.netcdf_lock import LOCK
 from granflow.variable import Variable
 
 
@@ -12,6 +13,11 @@ def read_dataset(path, names=None):
     that it holds (None: every variable): values as numpy arrays, masked where missing (text as
     str), with their units, long_name, dimensions and other attributes. An InputError if
     ``path`` is not a readable netCDF file."""
+    with LOCK:
+        return _read(path, names)
+
+
+def _read(path, names):
     try:
         ds = netCDF4.Dataset(path)
     except OSError as exc:

@@ -116,3 +116,48 @@ def test_duplicate_component_name_is_an_error():
     plugin = types.SimpleNamespace(granflow_contact_laws=hookimpl(lambda: [Hertz]))
     with pytest.raises(PluginError, match="duplicate contact law name 'hertz'"):
         granflow.registry.build_registry(extra_plugins=[plugin])
+
+
+
+def test_runs_in_threads_write_what_runs_one_at_a_time_write(tmp_path, load_paper):
+    """Runs sharing a process (a dask worker's threads, an in-process cluster) write their
+    files through one netCDF lock while another thread keeps reading finished files (a sweep's
+    client does): each thread's file equals the same run done alone. netCDF-C is not
+    thread-safe: without the lock this crashes the process."""
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    from granflow.io.netcdf_reader import read_dataset
+    from granflow.simulation import Simulation
+
+    names = ("position", "velocity", "base_work")
+
+    def run(seed, directory):
+        path = directory / f"seed{seed}.nc"
+        config = load_paper("grains.count=10", "run.settle=0.0", "run.duration=0.02", "output.interval=2e-4",
+                            f"run.seed={seed}")
+        Simulation(config).run(output=path, progress=False)
+        return read_dataset(path, names)[1]
+
+    seeds = range(1, 5)
+    (tmp_path / "alone").mkdir()
+    (tmp_path / "threads").mkdir()
+    alone = [run(seed, tmp_path / "alone") for seed in seeds]
+    running = threading.Event()
+    running.set()
+
+    def keep_reading():
+        reads = 0
+        while running.is_set():
+            read_dataset(tmp_path / "alone" / "seed1.nc", names)
+            reads += 1
+        return reads
+
+    with ThreadPoolExecutor(1) as readers, ThreadPoolExecutor(2) as runners:
+        reader = readers.submit(keep_reading)
+        threaded = list(runners.map(run, seeds, [tmp_path / "threads"] * len(seeds)))
+        running.clear()
+        assert reader.result() > 0
+    for one, other in zip(alone, threaded):
+        for name, variable in one.items():
+            np.testing.assert_array_equal(variable.value, other[name].value, err_msg=name)

@@ -20,6 +20,7 @@ import numpy as np
 
 from granflow.errors import InputError
 from granflow.io.export.scene import scene_of
+from granflow.io.netcdf_lock import LOCK
 from granflow.io.result_files import RUN, open_result
 
 FRAME_FIELDS = ("time", "position", "velocity", "base_position", "base_velocity")
@@ -73,6 +74,11 @@ class RunFrames:
         if result.kind != RUN:
             raise InputError(f"{path}: {'a ' + result.kind if result.kind else 'not a granflow result file'}, "
                              "not a run output (granflow run writes one)")
+        with LOCK:
+            self._open(path, frames, replica, result.attributes)
+
+    def _open(self, path, frames, replica, attributes):
+        """Open ``path`` and read its layout and selection (with ``LOCK`` held)."""
         self.dataset = netCDF4.Dataset(path)
         try:
             self._check_layout()
@@ -80,7 +86,7 @@ class RunFrames:
             self.dataset.set_auto_mask(False)  # complete frames have no missing values
             self.indices = self._select(frames)
             self.grains, replicas, grain_replica = self._grains(replica)
-            self.layout = self._layout(result.attributes, replicas, grain_replica)
+            self.layout = self._layout(attributes, replicas, grain_replica)
             self.scene = self._scene()
         except BaseException:
             self.dataset.close()
@@ -93,8 +99,9 @@ class RunFrames:
         self.close()
 
     def close(self):
-        if self.dataset.isopen():
-            self.dataset.close()
+        with LOCK:
+            if self.dataset.isopen():
+                self.dataset.close()
 
     def __len__(self):
         return len(self.indices)
@@ -116,8 +123,9 @@ class RunFrames:
     def _block(self, indices):
         """The frames ``indices`` (a range), read with one access per variable."""
         ds, where = self.dataset, slice(indices.start, indices.stop, indices.step)
-        block = {name: ds[name][where] for name in ("time", "base_position", "base_velocity")}
-        block.update({name: ds[name][where][:, self.grains] for name in self._grain_fields})
+        with LOCK:
+            block = {name: ds[name][where] for name in ("time", "base_position", "base_velocity")}
+            block.update({name: ds[name][where][:, self.grains] for name in self._grain_fields})
         for j in range(len(indices)):
             yield {name: values[j] for name, values in block.items()}
 
