@@ -85,7 +85,7 @@ def open_kind(path, kind):
     return result
 
 
-def _require(table, names, path):
+def require_columns(table, names, path):
     """An InputError naming the first of ``names`` missing from the summary ``table`` and the
     diagnostic that gives it."""
     for name in names:
@@ -110,7 +110,7 @@ def plateau_flux(frequency, flux):
     return float(np.mean(flux[inside])) if inside.any() else math.nan
 
 
-def _groups(table, keys):
+def groups_of(table, keys):
     """{label: row indices} of the rows sharing the values of ``keys`` (and the grain radius)."""
     groups = {}
     for row in range(len(table["point"])):
@@ -121,7 +121,7 @@ def _groups(table, keys):
     return groups
 
 
-def _replica_mean(values, errors):
+def replica_mean(values, errors):
     """Mean of replicas and its standard error, sqrt(Σ se²) / n."""
     return float(np.mean(values)), float(np.sqrt(np.sum(np.square(errors))) / len(errors))
 
@@ -132,13 +132,13 @@ def plot_flux(summaries, path):
     figure, (left, right) = plt.subplots(1, 2, figsize=(12.0, 4.8))
     for summary in summaries:
         table, parameters = read_summary(summary)
-        _require(table, ("mean_heat_flux", "mean_heat_flux_stderr"), summary)
+        require_columns(table, ("mean_heat_flux", "mean_heat_flux_stderr"), summary)
         others = [key for key in parameters if key != "driver.frequency"]
-        for label, rows in _groups(table, others).items():
+        for label, rows in groups_of(table, others).items():
             frequency, values, errors = (table[name][rows] for name in ("frequency", "mean_heat_flux",
                                                                          "mean_heat_flux_stderr"))
             frequencies = np.unique(frequency)
-            flux, stderr = np.array([_replica_mean(values[frequency == f], errors[frequency == f])
+            flux, stderr = np.array([replica_mean(values[frequency == f], errors[frequency == f])
                                      for f in frequencies]).T
             left.errorbar(frequencies, flux, stderr, marker="o", ms=4, capsize=3, label=label)
             plateau = plateau_flux(frequencies, flux)
@@ -152,7 +152,7 @@ def plot_flux(summaries, path):
     left.set(ylabel="mean heat flux q (W m$^{-2}$)", title="heat flux at fixed RMS base velocity")
     right.axhline(1.0, color="black", lw=0.6)
     right.set(ylabel=f"q / mean q over {PLATEAU[0]:g} Hz - {PLATEAU[1]:g} Hz", title="normalised by the plateau")
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def plot_trajectories(run, path, cycles=3.0, start=None):
@@ -186,7 +186,7 @@ def plot_trajectories(run, path, cycles=3.0, start=None):
              title=f"{1.0 / period:g} Hz: {bottom.shape[1]} grains over {cycles:g} base periods")
     axis.legend(fontsize=8, loc="upper right")
     axis.grid(alpha=0.3)
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def _mark_interactions(axis, interactions, t, base, bottom):
@@ -227,7 +227,7 @@ def plot_contact_laws(summary, path):
     table, _ = read_summary(summary)
     if "variant" not in table:
         raise InputError(f"{summary}: the sweep has no variants to compare")
-    _require(table, ("mean_heat_flux", "mean_heat_flux_stderr", *(column.name for column in FRACTIONS.values())),
+    require_columns(table, ("mean_heat_flux", "mean_heat_flux_stderr", *(column.name for column in FRACTIONS.values())),
              summary)
     variants = list(dict.fromkeys(table["variant"]))
     figure, (flux_axis, profile_axis, type_axis) = plt.subplots(1, 3, figsize=(15.0, 4.8))
@@ -235,7 +235,7 @@ def plot_contact_laws(summary, path):
     bottoms = np.zeros(len(variants))
     for k, variant in enumerate(variants):
         rows = np.flatnonzero(table["variant"] == variant)
-        flux, stderr = _replica_mean(table["mean_heat_flux"][rows], table["mean_heat_flux_stderr"][rows])
+        flux, stderr = replica_mean(table["mean_heat_flux"][rows], table["mean_heat_flux_stderr"][rows])
         flux_axis.bar(k, flux, yerr=stderr, capsize=4, color=f"C{k}")
         height, temperature = _mean_profile([Path(summary).with_name(f"{table['name'][row]}{Path(summary).suffix}")
                                              for row in rows])
@@ -254,7 +254,7 @@ def plot_contact_laws(summary, path):
     type_axis.legend(fontsize=8, loc="upper center", ncol=3)
     for axis in (flux_axis, profile_axis, type_axis):
         axis.grid(alpha=0.3)
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def _mean_profile(paths):
@@ -292,12 +292,12 @@ def plot_contact_models(summary, path):
     table, _ = read_summary(summary)
     if "variant" not in table:
         raise InputError(f"{summary}: the sweep has no variants to compare")
-    _require(table, ("mean_heat_flux", "mean_heat_flux_stderr"), summary)
+    require_columns(table, ("mean_heat_flux", "mean_heat_flux_stderr"), summary)
     variants = list(dict.fromkeys(table["variant"]))
     rates, fluxes = {}, {}
     for variant in variants:
         rows = np.flatnonzero(table["variant"] == variant)
-        fluxes[variant] = _replica_mean(table["mean_heat_flux"][rows], table["mean_heat_flux_stderr"][rows])
+        fluxes[variant] = replica_mean(table["mean_heat_flux"][rows], table["mean_heat_flux_stderr"][rows])
         found = [_dissipation_rates(summary, table, row) for row in rows]
         rates[variant] = {key: float(np.mean([f[key] for f in found if key in f])) for f in found for key in f}
     if not any(rates.values()):
@@ -330,7 +330,7 @@ def plot_contact_models(summary, path):
         axis.grid(alpha=0.3, axis="y")
         if axis is not axes[1]:
             axis.set_xticks(positions, variants, rotation=30, ha="right")
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def _draw_split(axis, variants, rates, fluxes):
@@ -393,7 +393,7 @@ def plot_single_particle(path, directory):
     return single_particle_plots.plot_single_particle(path, directory)
 
 
-def _save(figure, path):
+def save_figure(figure, path):
     figure.tight_layout()
     figure.savefig(path, dpi=DPI)
     plt.close(figure)

@@ -10,8 +10,7 @@ import math
 
 import numpy as np
 
-from granflow.analysis.plots import _save as save_figure  # the figures' one way of saving
-from granflow.analysis.plots import open_kind, output_path, plt
+from granflow.analysis.plots import open_kind, output_path, plt, save_figure
 from granflow.errors import InputError
 from granflow.io.netcdf_reader import read_dataset
 from granflow.io.result_files import RUN

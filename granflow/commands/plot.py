@@ -1,6 +1,12 @@
 """Draw the study's figures: flux against frequency, trajectories, contact laws, single particle.
 
   granflow plot flux SUMMARY.nc [SUMMARY.nc ...] -o fig1.png     Fig. 1 from sweep summaries
+  granflow plot low-frequency SUMMARY.nc [...] -o lf.png [--estimator NAME ...] [--reference 100]
+                                                                  q(f) / q(100 Hz) per estimator, and
+                                                                  the extended type II fraction
+  granflow plot protocol SUMMARY.nc -o protocol.png [--estimator gross_heat_flux|net_heat_flux]
+                                                                  the same per measurement window cut
+                                                                  from a protocol sweep's run files
   granflow plot trajectories RUN.nc -o fig5.png [--cycles 3]      Fig. 5 from one run's file
   granflow plot contact-laws SUMMARY.nc -o laws.png               the variants of a sweep side by side
   granflow plot contact-models SUMMARY.nc -o models.png           flux and dissipation split per variant
@@ -17,6 +23,22 @@ def add_arguments(parser):
     figures = parser.add_subparsers(dest="figure", required=True, metavar="FIGURE")
     flux = figures.add_parser("flux", help="Fig. 1: heat flux against base frequency (log axis), with error bars")
     flux.add_argument("inputs", nargs="+", metavar="SUMMARY.nc", help="summary.nc of one or more sweeps")
+    low = figures.add_parser("low-frequency", help="the low-frequency study: q(f) / q(reference) per estimator and "
+                             "variant with error bars, and the extended type II fraction; prints the numbers")
+    low.add_argument("inputs", nargs="+", metavar="SUMMARY.nc", help="summary.nc of one or more sweeps (with the "
+                     "flux_estimators and collision_typing diagnostics)")
+    low.add_argument("--estimator", action="append", metavar="NAME", dest="estimators",
+                     help="a summary column to draw, e.g. net_heat_flux, collision_heat_flux, mean_heat_flux "
+                     "(repeat for several; default: gross_heat_flux)")
+    low.add_argument("--reference", type=float, default=100.0, help="reference frequency, Hz (default: %(default)s)")
+    protocol = figures.add_parser("protocol", help="the low-frequency study's protocols: q(f) / q(reference) per "
+                                  "measurement window cut from each point's per-interval series; prints the numbers")
+    protocol.add_argument("inputs", nargs=1, metavar="SUMMARY.nc", help="summary.nc of a sweep measured from the start "
+                          "(configs/studies/low_frequency/h5_protocol.yaml), its points' run files next to it")
+    protocol.add_argument("--estimator", default="gross_heat_flux", choices=("gross_heat_flux", "net_heat_flux"),
+                          help="the flux cut into windows (default: %(default)s)")
+    protocol.add_argument("--reference", type=float, default=100.0, help="reference frequency, Hz (default: "
+                          "%(default)s)")
     trajectories = figures.add_parser("trajectories", help="Fig. 5: grain and base heights over a few base periods")
     trajectories.add_argument("inputs", nargs=1, metavar="RUN.nc",
                               help="netCDF file of a run (with collision_typing, its interactions are marked)")
@@ -36,7 +58,7 @@ def add_arguments(parser):
                                      "index against time (the segregation diagnostic)")
     segregation.add_argument("inputs", nargs=1, metavar="RUN.nc", help="netCDF file of a run with the segregation "
                              "diagnostic")
-    for sub in (flux, trajectories, laws, models, segregation):
+    for sub in (flux, low, protocol, trajectories, laws, models, segregation):
         sub.add_argument("-o", "--output", required=True, metavar="OUT.png", help="figure file to write")
     single.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the PNG files")
 
@@ -55,6 +77,10 @@ def main(args):
         raise InputError("granflow plot needs matplotlib: pip install 'granflow[plot]'") from None
     if args.figure == "flux":
         written = [plots.plot_flux(args.inputs, args.output)]
+    elif args.figure == "low-frequency":
+        written = [_low_frequency(args)]
+    elif args.figure == "protocol":
+        written = [_protocol(args)]
     elif args.figure == "trajectories":
         written = [plots.plot_trajectories(args.inputs[0], args.output, cycles=args.cycles, start=args.start)]
     elif args.figure == "contact-laws":
@@ -70,3 +96,22 @@ def main(args):
     for path in written:
         print(f"wrote {path}")
     return 0
+
+
+def _low_frequency(args):
+    """Draw the low-frequency figure and print its numbers as a Markdown table."""
+    from granflow.analysis import low_frequency_plot as low
+
+    estimators = tuple(args.estimators or low.DEFAULT_ESTIMATORS)
+    written = low.plot_low_frequency(args.inputs, args.output, estimators, args.reference)
+    print("\n".join(low.markdown_table(*low.ratio_rows(args.inputs, estimators, args.reference))))
+    return written
+
+
+def _protocol(args):
+    """Draw the protocol figure and print its numbers as a Markdown table."""
+    from granflow.analysis import low_frequency_plot as low
+
+    written = low.plot_protocol(args.inputs[0], args.output, args.estimator, args.reference)
+    print("\n".join(low.markdown_table(*low.protocol_rows(args.inputs[0], args.estimator, args.reference))))
+    return written

@@ -29,6 +29,7 @@ too, ``contact_time(self, effective_mass, velocity, effective_radius)``. ``dt: a
 impact integrator base their time step on it; callers go through
 ``granflow.contact.impact.contact_time``, which passes R_eff only to the laws that declare it.
 """
+import functools
 import inspect
 from typing import ClassVar, Optional
 
@@ -133,6 +134,7 @@ class ContactLaw:
         _check_contact_time(cls)
 
 
+@functools.cache  # asked per grain-base interaction by collision_typing: inspect.signature costs ~0.1 ms
 def _argument_names(function):
     """The names of a function's parameters, in signature order."""
     return tuple(inspect.signature(function).parameters)
