@@ -40,6 +40,9 @@ DEFAULT_ESTIMATORS = ("gross_heat_flux",)
 PAPER_LOSS = (0.6, 0.8)
 """q(15 Hz) / q(plateau) the paper reports: a loss of 20-40% (shaded)."""
 
+LINE_STYLES = ("-", "--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)))
+"""Line style of each estimator drawn (a variant keeps one colour)."""
+
 EXTENDED = FRACTIONS["extended_II"].name
 """Summary column of the extended type II fraction."""
 
@@ -100,18 +103,20 @@ def plot_low_frequency(summaries, path, estimators=DEFAULT_ESTIMATORS, reference
     per estimator and variant with error bars, and the extended type II fraction."""
     path = output_path(path)
     figure, (left, right) = plt.subplots(1, 2, figsize=(13.0, 5.0), gridspec_kw={"width_ratios": [3, 2]})
-    drawn = set()
+    colours, styles = {}, {}
     for estimator, (label, frequencies, _, _, ratio, ratio_error, fraction) in _all_series(summaries, estimators,
                                                                                            reference):
+        fresh = label not in colours  # a variant's colour; an estimator's line style
+        colour = colours.setdefault(label, f"C{len(colours) % 10}")
+        style = styles.setdefault(estimator, LINE_STYLES[len(styles) % len(LINE_STYLES)])
         name = label if len(estimators) == 1 else f"{label}, {estimator}"
-        left.errorbar(frequencies, ratio, ratio_error, marker="o", ms=3.5, capsize=2.5, lw=1.0, label=name)
-        if label not in drawn:  # the fraction is the variant's, whatever the estimator
-            right.plot(frequencies, fraction, marker="o", ms=3.5, lw=1.0, label=label)
-            drawn.add(label)
+        left.errorbar(frequencies, ratio, ratio_error, color=colour, ls=style, marker="o", ms=3, capsize=2, lw=1.0,
+                      label=name)
+        if fresh:  # the fraction is the variant's, whatever the estimator
+            right.plot(frequencies, fraction, color=colour, marker="o", ms=3.5, lw=1.0, label=label)
     left.axhspan(*PAPER_LOSS, xmax=0.12, color="tab:red", alpha=0.12, lw=0, label="paper at 15 Hz: 20-40% loss")
     left.axhline(1.0, color="black", lw=0.6)
-    left.set(ylabel=f"q(f) / q({reference:g} Hz)",
-             title=f"heat flux relative to {reference:g} Hz ({', '.join(estimators)})")
+    left.set(ylabel=f"q(f) / q({reference:g} Hz)", title=f"heat flux relative to {reference:g} Hz")
     right.set(ylabel="extended type II interactions (%)", title="extended type II grain-base interactions")
     for axis in (left, right):
         axis.set(xscale="log", xlabel="base frequency f (Hz)")

@@ -15,6 +15,7 @@ import copy
 from typing import ClassVar
 
 import attrs
+import numpy as np
 
 from granflow.diagnostics.replicas import combine_replicas
 
@@ -79,3 +80,27 @@ class Diagnostic:
         """Reload a state from ``checkpoint()`` (after ``begin``)."""
         for name, value in state.items():
             setattr(self, name, value)
+
+
+def own_grains(diagnostic, simulation):
+    """The slice of the state's grains that ``diagnostic``'s replica holds (all of them when the
+    simulation has no replica list, e.g. a constructed one)."""
+    for replica, diagnostics in zip(getattr(simulation, "replica_list", ()), getattr(simulation, "diagnostics", ())):
+        if any(other is diagnostic for other in diagnostics):
+            return replica.grains
+    return slice(None)
+
+
+def own_open_episodes(diagnostic, simulation):
+    """The grain–base episodes still open at the simulation's current time among the grains of
+    ``diagnostic``'s replica, as if they ended then (``BaseContactLog.open_episodes``), with grain
+    indices counted within the replica, as its interval records give them."""
+    s = simulation
+    opened = s.base_log.open_episodes(s.step_count * s.dt, s.state.velocity, s.stepper.base_velocity,
+                                      s.state.angular_velocity)
+    grains = np.asarray(opened["grain"])
+    start, stop, _ = own_grains(diagnostic, s).indices(len(s.base_log.touching))
+    own = (grains >= start) & (grains < stop)
+    chosen = {name: np.asarray(values)[own] for name, values in opened.items()}
+    chosen["grain"] = chosen["grain"] - start
+    return chosen

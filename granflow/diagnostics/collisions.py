@@ -22,7 +22,7 @@ import numpy as np
 
 from granflow.config.fields import number
 from granflow.contact.impact import contact_time as law_contact_time
-from granflow.diagnostics.base import Diagnostic
+from granflow.diagnostics.base import Diagnostic, own_open_episodes
 from granflow.diagnostics.collision_types import (COLLISION_TYPES, EXTENDED_CONTACT_TIME_FACTOR, EXTENDED_MIN_EPISODES,
                                                   FLAG_ATTRIBUTES, collision_type)
 from granflow.diagnostics.species_split import shares
@@ -168,9 +168,8 @@ class CollisionTyping(Diagnostic):
 
     def results(self):
         s = self._simulation
-        still_open = s.base_log.open_episodes(s.step_count * s.dt, s.state.velocity, s.stepper.base_velocity,
-                                              s.state.angular_velocity)
-        self.record(types.SimpleNamespace(episodes=still_open))  # a grain riding the base at the end counts
+        # a grain of this replica riding the base at the end counts
+        self.record(types.SimpleNamespace(episodes=own_open_episodes(self, s)))
         table = self.interactions()
         codes = table["interaction_type"]
         energy = table["interaction_energy_gained"]

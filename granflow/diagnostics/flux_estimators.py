@@ -70,7 +70,7 @@ import numpy as np
 
 from granflow.config.fields import number
 from granflow.config.schema import PAIR_TYPES
-from granflow.diagnostics.base import Diagnostic
+from granflow.diagnostics.base import Diagnostic, own_grains, own_open_episodes
 from granflow.diagnostics.blocking import block_average
 from granflow.diagnostics.collisions import CollisionTyping
 from granflow.diagnostics.flux_estimator_columns import (LONG_NAMES, ATTRIBUTES, COLLISION_ESTIMATORS, COLUMNS,
@@ -111,7 +111,7 @@ class FluxEstimators(Diagnostic):
         self._area = simulation.base_area
         self._gravity = simulation.config.run.gravity
         self._moving_lid = bool(getattr(simulation, "moving_lid", False))
-        self._grains = _own_grains(self, simulation)
+        self._grains = own_grains(self, simulation)
         state = simulation.state
         self._mass = np.asarray(state.mass)[self._grains]
         inertia = getattr(state, "inertia", None)
@@ -246,15 +246,7 @@ class FluxEstimators(Diagnostic):
 
     def _close_open_episodes(self):
         """Hand the grains still touching the base at the end (this replica's) to the grouping."""
-        s = self._simulation
-        opened = s.base_log.open_episodes(s.step_count * s.dt, s.state.velocity, s.stepper.base_velocity,
-                                          s.state.angular_velocity)
-        grains = np.asarray(opened["grain"])
-        start, stop, _ = self._grains.indices(len(s.state.mass))
-        own = (grains >= start) & (grains < stop)
-        chosen = {name: np.asarray(values)[own] for name, values in opened.items()}
-        chosen["grain"] = chosen["grain"] - start
-        self._add_episodes(chosen, max(0, len(self._series["duration"]) - 1))
+        self._add_episodes(own_open_episodes(self, self._simulation), max(0, len(self._series["duration"]) - 1))
         self._fold(list(self._typing._open.values()))  # the last interaction of every grain
         self._typing._open.clear()
 
@@ -313,11 +305,3 @@ class FluxEstimators(Diagnostic):
                 getattr(self, name).restore(held)
         super().restore(state)
 
-
-def _own_grains(diagnostic, simulation):
-    """The slice of the state's grains that ``diagnostic``'s replica holds (all of them when the
-    simulation has no replica list, e.g. a constructed one)."""
-    for replica, diagnostics in zip(getattr(simulation, "replica_list", ()), getattr(simulation, "diagnostics", ())):
-        if any(other is diagnostic for other in diagnostics):
-            return replica.grains
-    return slice(0, len(simulation.state.mass))

@@ -27,18 +27,22 @@ def lowered_bed(load_paper, backend, *overrides):
     return simulation
 
 
-def test_each_replica_is_the_run_with_its_seed(load_paper, tmp_path, backend):
-    combined = lowered_bed(load_paper, backend, f"run.replicas={REPLICAS}")
+@pytest.mark.parametrize("extra", [(), ("driver.rms_velocity=0.001", "grains.initial_speed=0.0")],
+                         ids=["bouncing", "resting"])
+def test_each_replica_is_the_run_with_its_seed(load_paper, tmp_path, backend, extra):
+    """Also on a bed resting on a base too gentle to throw it, whose grains touch it at the end: each
+    replica's diagnostics close their own grains' open episodes, and no other replica's."""
+    combined = lowered_bed(load_paper, backend, f"run.replicas={REPLICAS}", *extra)
     summary = combined.run(tmp_path / "replicas.nc", progress=False)
     singles = []
     for r in range(REPLICAS):
-        single = lowered_bed(load_paper, backend, f"run.seed={SEED + r}")
+        single = lowered_bed(load_paper, backend, f"run.seed={SEED + r}", *extra)
         singles.append(single.run(tmp_path / f"single{r}.nc", progress=False))
         grains = combined.replica_list[r].grains
         assert np.array_equal(combined.state.position[grains], single.state.position)
         assert np.array_equal(combined.state.velocity[grains], single.state.velocity)
         assert combined.base_work[r] == pytest.approx(single.base_work[0], rel=1e-12)
-    assert all(s["grain_base_collisions"] > 0 and s["total_base_work"] != 0 for s in singles)
+    assert all(len(s["interaction_grain"]) > 0 and s["total_base_work"] != 0 for s in singles)
     for name in ("mean_heat_flux", "total_base_work", "energy_balance_residual", "fraction_type_I"):
         values = np.array([s[name] for s in singles])
         np.testing.assert_allclose(summary[f"{name}_per_replica"], values, rtol=1e-12)
