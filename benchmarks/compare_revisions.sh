@@ -21,8 +21,9 @@ median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a
 for ((i = 1; i <= REPS; i++)); do
   for tree in "$other" "$here"; do
     name=$([[ $tree == "$here" ]] && echo this || echo "$revision")
-    (cd "$tree" && PYTHONPATH="$tree" python3 -m granflow.cli bench "$@") | grep -E '^[a-z]+ +[0-9]' \
-      | awk -v name="$name" '{print name, $2, $4}' | tee -a "$tmp/times"
+    (cd "$tree" && PYTHONPATH="$tree" python3 -m granflow.cli bench "$@") \
+      | awk -v name="$name" '/us\/step/ {for (k = 1; k <= NF; k++) if ($k == "us/step") c = k; next}
+                             /^[a-z]+ +[0-9]/ {print name, $2, $c}' | tee -a "$tmp/times"
   done
 done
 echo "grains  median us/step ($revision)  median us/step (this)  this/$revision"

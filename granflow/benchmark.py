@@ -55,28 +55,40 @@ def step_cost(simulation, steps, repeats, started=False):
 
 
 def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, backend="numba", replicas=1,
-                radius_ratio=None):
-    """Rows of (grains per replica, replicas, µs per step, steps per s, particle-steps per s);
-    about ``budget`` s each. The beds are first settled onto the base (0.05 s) so the contacts
-    are those of a running bed. With ``replicas`` > 1 each step advances that many beds; with
-    ``radius_ratio`` the beds are bidisperse (``bed_simulation``)."""
+                radius_ratio=None, threads=(1,)):
+    """Rows of (grains per replica, replicas, threads, µs per step, steps per s, particle-steps
+    per s); about ``budget`` s each. The beds are first settled onto the base (0.05 s, or what
+    ten budgets allow) so the contacts are those of a running bed; each thread count of
+    ``threads`` (``run.threads``; the numba backend's) is timed on the same settled bed, one
+    after the other in turn, each figure the median of its ``repeats`` blocks. With ``replicas``
+    > 1 each step advances that many beds; with ``radius_ratio`` the beds are bidisperse
+    (``bed_simulation``)."""
     rows = []
     for grains in sizes:
-        simulation = bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}",
-                                                          f"run.replicas={replicas}"], radius_ratio)
-        step_cost(simulation, 20, 1)  # the first steps pay one-off costs (imports, the first pair build)
-        settle = step_cost(simulation, 20, 1, started=True)
-        simulation.advance(min(round(0.05 / simulation.dt), int(10 * budget / settle)))
-        probe = step_cost(simulation, 20, 1)
-        steps = max(10, int(budget / repeats / probe))
-        cost = step_cost(simulation, steps, repeats, started=True)
-        rows.append((grains, replicas, cost * 1e6, 1.0 / cost, grains * replicas / cost))
+        beds = [bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}", f"run.replicas={replicas}",
+                                                     f"run.threads={count}"], radius_ratio) for count in threads]
+        for bed in beds:
+            step_cost(bed, 20, 1)  # the first steps pay one-off costs (imports, compiling, the first pair build)
+        settle = step_cost(beds[-1], 20, 1, started=True)
+        settling = min(round(0.05 / beds[-1].dt), int(10 * budget / settle))
+        for bed in beds:  # the same steps: the beds stay the same, whatever their threads
+            bed.advance(settling)
+        steps = max(10, int(budget / repeats / step_cost(beds[-1], 20, 1, started=True)))
+        costs = {count: [] for count in threads}
+        for _ in range(repeats):  # alternating: a slower spell of the machine hits every thread count
+            for count, bed in zip(threads, beds):
+                costs[count].append(step_cost(bed, steps, 1, started=True))
+        for count in threads:
+            cost = statistics.median(costs[count])
+            rows.append((grains, replicas, count, cost * 1e6, 1.0 / cost, grains * replicas / cost))
     return rows
 
 
 def format_table(rows, backend):
     """The rows as a fixed-width table."""
-    lines = [f"{'backend':<8} {'grains':>7} {'replicas':>8} {'us/step':>10} {'steps/s':>12} {'particle-steps/s':>17}"]
-    for grains, replicas, micros, rate, particle_rate in rows:
-        lines.append(f"{backend:<8} {grains:>7} {replicas:>8} {micros:>10.3f} {rate:>12.0f} {particle_rate:>17.3e}")
+    lines = [f"{'backend':<8} {'grains':>7} {'replicas':>8} {'threads':>7} {'us/step':>10} {'steps/s':>12} "
+             f"{'particle-steps/s':>17}"]
+    for grains, replicas, threads, micros, rate, particle_rate in rows:
+        lines.append(f"{backend:<8} {grains:>7} {replicas:>8} {threads:>7} {micros:>10.3f} {rate:>12.0f} "
+                     f"{particle_rate:>17.3e}")
     return "\n".join(lines)

@@ -7,6 +7,7 @@ from granflow.errors import ConfigError, InputError, NumericalError
 from granflow.geometry import NeighbourList, initial_bed
 from granflow.progress import progress_bar
 from granflow.io.checkpoint import first_difference, remove_checkpoint, resume_state, write_checkpoint
+from granflow.io.layout import without_neutral_settings
 from granflow.kernels import make_stepper
 from granflow.kernels.base_contacts import BaseContactLog
 from granflow.config.schema import PAIR_TYPES
@@ -270,7 +271,8 @@ class Simulation:
                 "diagnostics": [diagnostic.checkpoint() for diagnostic in self._all_diagnostics()]}
 
     def _restore(self, saved):
-        difference = first_difference(_without_output_path(saved["config"]), _without_output_path(self.config.to_dict()))
+        difference = first_difference(without_neutral_settings(saved["config"]),
+                                      without_neutral_settings(self.config.to_dict()))
         if difference is not None:
             raise ConfigError(difference, "differs from the run being resumed (its checkpoint has another value)")
         if saved["run_id"] != self.run_id:
@@ -388,8 +390,3 @@ class Simulation:
                                           if any(getattr(contact.friction, kind) is not None
                                                  for contact in models.contacts))
                 for pair, models in self.config.pair_models.items() if pair in self.config.pair_types}
-
-
-def _without_output_path(config_dict):
-    """A resolved config minus ``output.path`` (a resumed run may be pointed at its file by -o)."""
-    return {**config_dict, "output": {k: v for k, v in config_dict["output"].items() if k != "path"}}

@@ -26,7 +26,7 @@ from granflow.analysis.sweep_summary import (WALL_TIME, point_result_columns, su
                                              summary_row, write_summary)
 from granflow.config.schema import config_from_dict
 from granflow.errors import ConfigError, InputError
-from granflow.io.layout import config_text
+from granflow.io.layout import config_text, same_computation
 
 WALL_TIME_ATTRIBUTE = "sweep_wall_time"
 """Global attribute of a point's file: the wall-clock time of its run, s."""
@@ -47,23 +47,27 @@ def writer_of(points):
 
 
 def is_finished(writer, path, config):
-    """Whether ``path`` is a complete run file written from ``config`` (``writer``: a Writer)."""
+    """Whether ``path`` is a complete run file written from ``config`` (``writer``: a Writer), its
+    thread count aside (``granflow.io.layout.NEUTRAL_SETTINGS``)."""
     if not path.is_file():
         return False
     try:
         attributes, _ = writer.read_dataset(path, ())
     except InputError:
         return False
-    return attributes.get("config") == config_text(config)
+    return same_computation(attributes.get("config", ""), config_text(config))
 
 
 def run_point(data, path):
-    """Run the config ``data`` (plain data) into the file ``path`` (via ``path``.part, renamed
-    when complete, with the wall time in s as the attribute ``WALL_TIME_ATTRIBUTE``).
+    """Run the config ``data`` (plain data; ``run.threads: auto`` is one thread) into the file
+    ``path`` (via ``path``.part, renamed when complete, with the wall time in s as the attribute
+    ``WALL_TIME_ATTRIBUTE``).
     Returns (None, or the one-line message of the exception that stopped it; the messages of
     the warnings it raised)."""
     from granflow.simulation import Simulation
 
+    if data["run"].get("threads", "auto") == "auto":  # one thread: the sweep runs a point per core
+        data = {**data, "run": {**data["run"], "threads": 1}}
     path = Path(path)
     partial = path.with_name(path.name + ".part")
     started = time.perf_counter()

@@ -62,9 +62,10 @@ def _calibrated_damping(config, pair):
 def run_identity(simulation):
     """The identity of a run (16 hex digits), written to its file (attribute ``run_id``) and to
     each of its checkpoints: a digest of the resolved config, the granflow version, the backend
-    and the time step. Runs with one identity are the same computation, bit for bit (the same
-    seed gives the same run), so a checkpoint may continue exactly the files of its identity."""
-    text = json.dumps([simulation.config.to_dict(), __version__, simulation.backend, float(simulation.dt).hex()],
+    and the time step (``identity_data``). Runs with one identity are the same computation, bit
+    for bit (the same seed gives the same run), so a checkpoint may continue exactly the files of
+    its identity."""
+    text = json.dumps([identity_data(simulation.config), __version__, simulation.backend, float(simulation.dt).hex()],
                       default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -72,3 +73,34 @@ def run_identity(simulation):
 def config_text(config):
     """The resolved config as the YAML text a run file stores in its ``config`` attribute."""
     return yaml.safe_dump(config.to_dict(), sort_keys=False)
+
+
+THREAD_COUNT = (("run", "threads"),)
+"""(section, key) of the thread count: the threaded kernel's results are the single-thread
+kernel's, bit for bit."""
+NEUTRAL_SETTINGS = (("output", "path"), *THREAD_COUNT)
+"""The settings that do not change a run's results: where its file goes, and its thread count."""
+
+
+def identity_data(config):
+    """What a run's identity (``run_identity``) hashes of its config: the resolved config as plain
+    data without the thread count (so a config that does not set it has the identity it had
+    before ``run.threads`` existed)."""
+    return without_neutral_settings(config.to_dict(), THREAD_COUNT)
+
+
+def without_neutral_settings(config_dict, settings=NEUTRAL_SETTINGS):
+    """A resolved config as plain data (``Config.to_dict``) without ``settings`` (default
+    ``NEUTRAL_SETTINGS``: what two runs must share to be the same computation)."""
+    kept = dict(config_dict)
+    for section, key in settings:
+        if isinstance(kept.get(section), dict):
+            kept[section] = {k: v for k, v in kept[section].items() if k != key}
+    return kept
+
+
+def same_computation(config_text_a, config_text_b):
+    """Whether two run files' ``config`` attributes (``config_text``) describe the same
+    computation (they may differ in ``NEUTRAL_SETTINGS``)."""
+    return without_neutral_settings(yaml.safe_load(config_text_a) or {}) == \
+        without_neutral_settings(yaml.safe_load(config_text_b) or {})

@@ -10,14 +10,15 @@ def make_stepper(simulation):
     run's laws and sub-models, and the run falls back to numpy."""
     from granflow.kernels.numpy_stepper import NumpyStepper
 
-    wanted = simulation.config.run.backend
-    if wanted == "numpy":
-        return "numpy", NumpyStepper(simulation)
+    wanted, threads = simulation.config.run.backend, simulation.config.run.threads
     from granflow.kernels.numba_backend import numba_available
 
-    if not numba_available():
+    if wanted == "numpy" or not numba_available():
         if wanted == "numba":
             raise ConfigError("run.backend", "numba is not installed (pip install numba), use numpy")
+        if threads != "auto" and threads > 1:
+            raise ConfigError("run.threads", f"{threads} threads need the numba backend (the numpy reference runs on "
+                                             "one)" + ("" if wanted == "numpy" else ": numba is not installed"))
         return "numpy", NumpyStepper(simulation)
     if simulation.integrator.kernel is None:
         warnings.warn(f"integrator {simulation.integrator.name!r} has no compiled kernel; running on numpy")
@@ -26,18 +27,21 @@ def make_stepper(simulation):
 
 
 def _compiled_stepper(simulation):
-    """The compiled stepper: the ahead-of-time module when one was built for these laws (no
-    numba import), else numba's JIT kernel, from which the ahead-of-time module is then built (unless
-    ``$GRANFLOW_AHEAD_OF_TIME`` is 0)."""
+    """The compiled stepper: on one thread, the ahead-of-time module when one was built for
+    these laws (no numba import), else numba's JIT kernel, from which the ahead-of-time module
+    is then built (unless ``$GRANFLOW_AHEAD_OF_TIME`` is 0); on several (``run.threads``), the
+    threaded JIT kernel."""
     from granflow.kernels import ahead_of_time
     from granflow.kernels.numba_backend import NumbaStepper, kernel_source, kernel_variants, load_kernels
+    from granflow.kernels.threads import resolve_threads
 
+    threads = resolve_threads(simulation.config.run.threads, simulation.state.count)
     law_classes, frictions, cell = kernel_variants(simulation.config)
-    source, digest = kernel_source(law_classes, frictions, cell)
+    source, digest = kernel_source(law_classes, frictions, cell, parallel=threads > 1)
     key = simulation.integrator.kernel
-    compiled = ahead_of_time.load(digest, key)
+    compiled = ahead_of_time.load(digest, key) if threads == 1 else None
     if compiled is not None:
-        stepper = NumbaStepper(simulation, compiled)
+        stepper = NumbaStepper(simulation, compiled, threads)
         try:
             stepper.warm_up()
             return "numba", stepper
@@ -47,7 +51,7 @@ def _compiled_stepper(simulation):
 
     try:
         kernels = load_kernels(source, digest)
-        stepper = NumbaStepper(simulation, kernels)
+        stepper = NumbaStepper(simulation, kernels, threads)
         stepper.warm_up()
     except NumbaError as exc:
         models = {model.name for variants in frictions for friction in variants
@@ -60,6 +64,6 @@ def _compiled_stepper(simulation):
         from granflow.kernels.numpy_stepper import NumpyStepper
 
         return "numpy", NumpyStepper(simulation)
-    if compiled is None and ahead_of_time.builds_enabled():
+    if compiled is None and threads == 1 and ahead_of_time.builds_enabled():
         ahead_of_time.build_once(kernels, digest, key)
     return "numba", stepper

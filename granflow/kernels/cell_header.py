@@ -43,12 +43,13 @@ def cell_header(cell, pair_types):
                  "worst)"]
         slots[wall.pair] += 1
     decorator = "@njit(cache=True, inline='always', error_model='numpy', _nrt=False)"
-    lines += [decorator, "def mark_near(x, radius, touching, base_z, walls, near):",
+    lines += ["@njit(**INLINED_OR_THREADED)", "def mark_near(x, radius, touching, base_z, walls, near):",
               '    """near[i]: whether grain i (positions x, flat, m; radii m) may touch some wall or is in',
-              '    a base episode (``touching``); the walls\' parameters are read once, before the loop."""',
+              '    a base episode (``touching``); the walls\' parameters are read once, before the loop',
+              '    (threads over grains in the threaded kernel)."""',
               *(f"    w{k}_{m} = walls[{k}, {m}]" for k, wall in enumerate(walls)
                 for m in range(len(wall.primitive.parameter_names))),
-              "    for i in range(radius.shape[0]):",
+              "    for i in prange(radius.shape[0]):",
               "        px, py, pz, r = x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i]",
               f"        near[i] = {' | '.join([*near, '(touching[i] != 0)'])}",
               decorator,

@@ -35,8 +35,8 @@ from granflow.contact import slider
 from granflow.contact.friction import ContactFriction
 from granflow.kernels import contact_geometry, records
 from granflow.kernels.kernel_header import PAIR_TYPES, TEMPLATE, kernel_header
-from granflow.kernels.records import (Accumulators, BaseMotion, CellList, Constants, EpisodeLog, Grains, Laws,
-                                      PairList, PreviousPairs, Scratch)
+from granflow.kernels.records import (PAIR_VALUES, Accumulators, BaseMotion, CellList, Constants, EpisodeLog, Grains,
+                                      Laws, PairIndex, PairList, PreviousPairs, Scratch)
 from granflow.kernels.species_variants import friction_tables, friction_variants, history_columns, law_table, law_variants
 from granflow.kernels.template import FRAGMENTS
 from granflow.timestep import step_end_times
@@ -44,6 +44,8 @@ from granflow.timestep import step_end_times
 SURFACE_HISTORIES = ("wall_history", "base_history", "lid_history", "wall_held", "base_held", "lid_held")
 """The ``Grains`` fields of the wall contacts' histories (an evaluation that must not advance
 them works on copies)."""
+BLOCKS_PER_THREAD = 4
+"""Blocks of positions per thread in the threaded kernel's drift (a slow thread holds up less)."""
 CHUNK_STEPS = 1 << 13
 """Steps per kernel call (base motion is tabulated per chunk)."""
 def numba_available():
@@ -70,14 +72,15 @@ def kernel_variants(config):
             (walls, config.cell.periods))
 
 
-def kernel_source(law_classes, frictions, cell):
+def kernel_source(law_classes, frictions, cell, parallel=False):
     """The generated kernel module's source for these law classes (per pair type, in
     ``PAIR_TYPES`` order: a tuple of classes, one per law variant of its species pairs; empty
     for a surface the cell does not have), the pair types' ``ContactFriction`` variants (a tuple
     each) and the ``cell`` (walls, periods), and its digest (which names the module and its
     compiled copies; it covers every law, sub-model and wall primitive class's functions and
-    the modules the kernel imports compiled code and constants from, too)."""
-    source = kernel_header(law_classes, frictions, cell) + "".join("\n\n" + (TEMPLATE / name).read_text(encoding="utf-8")
+    the modules the kernel imports compiled code and constants from, too); ``parallel``: the
+    threaded kernel (``kernel_header``)."""
+    source = kernel_header(law_classes, frictions, cell, parallel) + "".join("\n\n" + (TEMPLATE / name).read_text(encoding="utf-8")
                                                        for name in FRAGMENTS)
     imported = "".join(Path(module.__file__).read_text(encoding="utf-8")
                        for module in (contact_geometry, records, slider))
@@ -105,10 +108,12 @@ class NumbaStepper:
     of ``granflow.kernels.records``, and hands the kernel flat (3N) views of the state's (N, 3)
     arrays."""
 
-    def __init__(self, simulation, kernels):
+    def __init__(self, simulation, kernels, threads=1):
         s = simulation
         self.simulation = s
         self.kernels = kernels
+        self.threads = threads
+        """Threads of the kernel (``granflow.kernels.threads``); more than one: the threaded kernel."""
         config, n, replicas = s.config, s.state.count, s.replicas
         tables = [config.pair_models[pair].contacts if pair in config.pair_types else () for _, pair in PAIR_TYPES]
         self.laws = Laws(*(law_table(table) if table else np.zeros((1, 0)) for table in tables),
@@ -135,16 +140,21 @@ class NumbaStepper:
         kept = capacity if columns[0] else 0  # the previous pairs are kept only for their histories
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
                                  np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))
+        threaded = capacity if threads > 1 else 0  # the threaded kernel's per-pair rows and their index
+        index = PairIndex(np.zeros(n + 1 if threaded else 0, dtype=np.int64),
+                          np.zeros(n + 1 if threaded else 0, dtype=np.int64), np.zeros(threaded, dtype=np.int64))
         self.pairs = PairList(first=np.empty(capacity, dtype=np.int64), second=np.empty(capacity, dtype=np.int64),
                               counts=np.array([-1, 0], dtype=np.int64), reference=np.zeros(3 * n), cells=cells,
                               history=np.zeros((capacity, columns[0])), held=np.zeros(capacity, dtype=np.uint8),
-                              previous=previous)
+                              previous=previous, index=index)
         split = records.SPLIT_COLUMNS
         self.totals = Accumulators(sums=np.zeros((replicas, records.SUM_SPLIT + split)), out=np.zeros(4),
                                    per_replica=np.zeros((replicas, records.POWER_SPLIT + split)))
         width = len(self.grains.position)
         self.scratch = Scratch(np.empty(width), np.empty(width), np.zeros(3 * n), np.zeros(3 * n),
-                               np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0))
+                               np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0),
+                               np.zeros(threaded, dtype=np.uint8), np.zeros((threaded, PAIR_VALUES)),
+                               np.zeros(BLOCKS_PER_THREAD * threads if threaded else 0, dtype=np.int64))
         # plus, minus and torque: zero between calls
         z_b, u_b, _ = s.driver.motion(0.0)
         self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step
@@ -169,6 +179,7 @@ class NumbaStepper:
                                       **{name: getattr(self.grains, name).copy() for name in SURFACE_HISTORIES})
         log = EpisodeLog(*(array.copy() for array in s.base_log.buffers))
         pairs = self.pairs if not s.state.rotating else _copy_pairs(self.pairs)  # histories do not advance
+        self._use_threads()
         if not self.kernels.evaluate(t, float(z_b), float(u_b), grains, a, self.laws, self.constants, pairs,
                                      self.totals, log, self.scratch):
             self._fail_pairs()
@@ -217,6 +228,7 @@ class NumbaStepper:
     def _run(self, chunk, motion, integrator):
         """Run ``integrator``'s compiled step loop (``Integrator.kernel``) for ``chunk`` steps on
         its ``kernel_state()``."""
+        self._use_threads()
         history = integrator.kernel_state()
         if integrator.kernel == "verlet":
             run, history = self.kernels.run_verlet, _flat(history)
@@ -224,6 +236,13 @@ class NumbaStepper:
             run, history = self.kernels.run_gear, history._replace(scaled=_flat(history.scaled, len(history.scaled)))
         return run(chunk, motion, self.grains, history, self.laws, self.constants, self.pairs, self.totals,
                    self.simulation.base_log.buffers, self.scratch)
+
+    def _use_threads(self):
+        """Give the threaded kernel its threads (numba's count is per calling thread)."""
+        if self.threads > 1:
+            import numba
+
+            numba.set_num_threads(self.threads)
 
     def _fail_pairs(self):
         self.simulation.fail(f"{-self.pairs.counts[0]} candidate pairs exceed the geometric bound "
@@ -252,6 +271,8 @@ class NumbaStepper:
             held[:] = saved.any(axis=1)
         self.pairs.reference[:] = state["reference"]
         self.pairs.counts[:] = state["counts"]
+        if self.threads > 1 and self.pairs.counts[0] >= 0:  # the index is not checkpointed: it follows the pairs
+            self.kernels.index_pairs(self.pairs)
         self.totals.out[:] = state["out"]
         self.totals.per_replica[:] = state["per_replica"]
         self.base_position, self.base_velocity = state["base"]
@@ -268,7 +289,7 @@ def _copy_pairs(pairs):
     previous = PreviousPairs(*(array.copy() for array in pairs.previous))
     return pairs._replace(first=pairs.first.copy(), second=pairs.second.copy(), counts=pairs.counts.copy(),
                           reference=pairs.reference.copy(), history=pairs.history.copy(), held=pairs.held.copy(),
-                          previous=previous)
+                          previous=previous, index=PairIndex(*(array.copy() for array in pairs.index)))
 
 
 def _wall_table(walls):

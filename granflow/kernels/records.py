@@ -45,12 +45,19 @@ CellList = namedtuple("CellList", "head following cell_of partners bounds dims")
 grain's cell per axis (3N), one grain's partners, lowest coordinate and extent per axis (m),
 cells per axis."""
 
-PairList = namedtuple("PairList", "first second counts reference cells history held previous")
+PairList = namedtuple("PairList", "first second counts reference cells history held previous index")
 """The Verlet pair list: sorted (i < j) candidate pairs, ``counts`` = [pairs (−1: build
 needed, < −1: −(pairs needed) when the arrays overflowed), builds], the positions at the last
 build (flat 3N, m), the search's ``CellList``, each pair's history row (capacity × columns;
 no columns without grain–grain sub-models), whether each row may be nonzero (``held``, uint8,
-as ``Grains.wall_held``) and a ``PreviousPairs`` to carry them through a rebuild."""
+as ``Grains.wall_held``), a ``PreviousPairs`` to carry them through a rebuild and the
+``PairIndex`` the threaded kernel sums each grain's pairs by."""
+
+PairIndex = namedtuple("PairIndex", "first_start second_start by_second")
+"""Each grain's pairs, for the threaded kernel's per-grain sums in pair order: grain g's pairs as
+the first grain are ``first_start[g]`` to ``first_start[g + 1]``, as the second grain
+``by_second[second_start[g]:second_start[g + 1]]`` (pair indices, increasing); (N + 1,), (N +
+1,), (capacity,) int64, rebuilt with the list (empty in the single-thread kernel)."""
 
 PreviousPairs = namedtuple("PreviousPairs", "first second history held")
 """The pair list before a rebuild (same capacities as the ``PairList``; empty without
@@ -74,11 +81,15 @@ touches the base and its open episode [start (s), grain velocity in (m/s), base 
 ωx, ωy, ωz (rad/s, zero without rotation) in]; the ended episodes' grains and rows
 (``EPISODE_FIELDS``) and their count (1,)."""
 
-Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque")
+Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values moved")
 """Per-call work space: a velocity and an acceleration (flat as ``Grains.position``; Verlet's
 predicted velocity, Gear's velocity and acceleration), the per-grain pair-force sums ``plus``
-and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,) and
-the torque sums (flat 3N, zero between force evaluations; empty without rotation)."""
+and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,), the
+torque sums (flat 3N, zero between force evaluations; empty without rotation), and the
+threaded kernel's per-pair results: what each pair found (capacity,) uint8 and its forces,
+torques and sums (capacity, 15) (the template's ``pair_contact``; empty in the single-thread
+kernel), and the count of positions moved too far per block of them (blocks,) int64 (one block in
+the single-thread kernel, a few per thread in the threaded one)."""
 
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``Accumulators.out``."""
@@ -90,3 +101,7 @@ SUM_SPLIT, POWER_SPLIT = 3, 4
 """The first dissipation-split column of ``Accumulators.sums`` and of ``per_replica``."""
 SPLIT_COLUMNS = 12
 """Pair types × mechanisms."""
+PAIR_VALUES = 15
+"""Columns of a pair's row in ``Scratch.pair_values``: the force on the first grain (3, N), the
+torques on the first and the second grain (3 + 3, N m), then the template's ``pair_contact``
+scalars (6)."""

@@ -7,20 +7,23 @@ pytest.importorskip("numba")
 
 
 def test_bench_prints_a_row_per_size_and_replica_count(capsys):
-    assert main(["bench", "--sizes", "40", "--repeats", "1", "--backends", "numba", "--replicas", "1,2"]) == 0
+    assert main(["bench", "--sizes", "4e1", "--repeats", "1", "--backends", "numba", "--replicas", "1,2"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0].split() == ["backend", "grains", "replicas", "us/step", "steps/s", "particle-steps/s"]
+    assert lines[0].split() == ["backend", "grains", "replicas", "threads", "us/step", "steps/s", "particle-steps/s"]
     rows = [line.split() for line in lines[1:]]
-    assert [(row[0], row[1], row[2]) for row in rows] == [("numba", "40", "1"), ("numba", "40", "2")]
+    assert [(row[0], row[1], row[2], row[3]) for row in rows] == [("numba", "40", "1", "1"), ("numba", "40", "2", "1")]
     for row in rows:
-        micros, rate, particle_rate = float(row[3]), float(row[4]), float(row[5])
+        micros, rate, particle_rate = float(row[4]), float(row[5]), float(row[6])
         assert micros > 0 and rate == pytest.approx(1e6 / micros, rel=1e-3 + 5e-4 / micros)  # µs has 3 decimals
         assert particle_rate == pytest.approx(rate * 40 * int(row[2]), rel=1e-3)
 
 
-def test_bench_rejects_a_bad_replica_count(capsys):
-    assert main(["bench", "--replicas", "0"]) == 2
-    assert "--replicas: expected positive integers" in capsys.readouterr().err
+@pytest.mark.parametrize("argv, message", [(["--replicas", "0"], "--replicas: expected positive integers"),
+                                           (["--sizes", "2.5"], "--sizes: expected comma-separated integers"),
+                                           (["--threads", "2"], "--threads: threads are the numba backend's")])
+def test_bench_rejects_bad_counts(capsys, argv, message):
+    assert main(["bench", *argv]) == 2
+    assert message in capsys.readouterr().err
 
 
 def test_a_bidisperse_bed_mixes_equal_volumes_in_a_cell_of_the_same_loading():

@@ -13,6 +13,7 @@ from granflow.analysis.sweep import expand, load_sweep
 from granflow.cli import main as cli_main
 from granflow.commands import sweep as command
 from granflow.errors import ConfigError
+from granflow.io import NetcdfWriter
 from tests.conftest import CONFIGS, PAPER_MASS, PAPER_STIFFNESS
 
 FAST = {"run.duration": 0.004, "run.settle": 0.0, "grains.count": 10, "output.interval": 1.0e-3,
@@ -74,8 +75,12 @@ def test_resumed_sweep_runs_only_the_missing_point(tmp_path, capsys):
     assert "3 points: 1 to run, 2 already done" in output and "point_001_driver.frequency=1000: q =" in output
     assert {name: (out / name).stat().st_mtime_ns for name in kept} == kept
     assert [row["status"] for row in summary_csv(out)] == ["done"] * 3
+    assert run(path, "-o", out, "--workers", "2", "--set", "run.threads=2") == 0  # threads change no result
+    assert "3 points: 0 to run, 3 already done" in capsys.readouterr().out
     assert run(path, "-o", out, "--workers", "2", "--set", "run.duration=0.005") == 0  # a changed config reruns
     assert "3 to run, 0 already done" in capsys.readouterr().out
+    attributes, _ = NetcdfWriter().read_dataset(out / "point_000_driver.frequency=100.nc", ())
+    assert yaml.safe_load(attributes["config"])["run"]["threads"] == 1  # auto: one per worker
 
 
 def test_failed_points_are_reported_and_the_others_finish(tmp_path, capsys):

@@ -12,6 +12,7 @@ import yaml
 
 from granflow.cli import main
 from granflow.config import load_config
+from granflow.io.layout import identity_data
 from granflow.contact import (ContactFriction, LinearHistory, LinearNoHistory, Mindlin, SpringDashpotSlider,
                               TangentialModel, hertz_contact_time)
 from granflow.errors import ConfigError, PluginError
@@ -23,11 +24,12 @@ PAPER = str(CONFIGS / "sheikh2015.yaml")
 TANGENTIAL = "{type: linear_history, stiffness: 1.0e4, damping: 1.0e-3, friction: 0.5}"
 ROLLING = "{type: sds, stiffness: 1.0e3, damping: 0.0, friction: 0.1}"
 PAPER_DIGEST = "0d5886d0bc3a8064"
-"""sha256 of the paper config's to_dict() before sub-models existed (the run identity hashes it)."""
+"""sha256 of the paper config's to_dict() before sub-models (and run.threads) existed: what the run
+identity hashes of it (``identity_data``) is still that."""
 
 
 def digest(config):
-    return hashlib.sha256(json.dumps(config.to_dict(), default=repr).encode()).hexdigest()[:16]
+    return hashlib.sha256(json.dumps(identity_data(config), default=repr).encode()).hexdigest()[:16]
 
 
 def test_frictionless_configs_are_unchanged():

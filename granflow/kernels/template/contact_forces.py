@@ -17,70 +17,40 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
     out, per_replica = totals.out, totals.per_replica
-    species, kinds = grains.species, constants.species
-    pg = laws.grain_grain[0]  # one species: the only row
     n = radius.shape[0]
-    spin, dt = 3 * n, constants.dt  # spin: where the angular velocities start in v
+    spin = 3 * n  # where the angular velocities start in v
     worst = 0.0
     out[OUT_KIND] = -1.0
     for r in range(per_replica.shape[0]):
         for c in range(per_replica.shape[1]):
             per_replica[r, c] = 0.0
-    for p in range(pair_count):
-        i = first[p]
-        j = second[p]
-        d0, d1, d2 = pair_displacement(x, i, j, constants.period)  # nearest images: positions are unwrapped
-        dist2 = d0 * d0 + d1 * d1 + d2 * d2
-        reach = radius[i] + radius[j]
-        if dist2 >= reach * reach * TOUCH_MARGIN:  # surely apart: skip the sqrt
-            if GG_FRICTION:
-                release(pairs.history, pairs.held, p, per_replica, replica[i], 0, dt)
-            continue
-        dist = math.sqrt(dist2)
-        overlap = reach - dist
-        if overlap > 0.0:
-            n0, n1, n2 = d0 / dist, d1 / dist, d2 / dist
-            rate = -((v[3 * i] - v[3 * j]) * n0 + (v[3 * i + 1] - v[3 * j + 1]) * n1
-                     + (v[3 * i + 2] - v[3 * j + 2]) * n2)
-            k = species[i] * kinds + species[j]  # the species pair's row of the parameter tables
-            if kinds > 1:
-                pg = laws.grain_grain[k]
-            ri, rj = radius[i], radius[j]
-            r_eff, m_eff = ri * rj / (ri + rj), 1.0 / (grains.inverse_mass[i] + grains.inverse_mass[j])
-            f = GG_FORCE(overlap, rate, pg, r_eff, m_eff)
-            r = replica[i]
-            per_replica[r, POWER] += damping_power(f, GG_FORCE(overlap, 0.0, pg, r_eff, m_eff), rate)
-            per_replica[r, ELASTIC] += GG_ENERGY(overlap, pg, r_eff, m_eff)
-            f0, f1, f2 = f * n0, f * n1, f * n2
-            if GG_FRICTION:
-                a, b = 3 * i, 3 * j
-                motion = ((v[a] - v[b], v[a + 1] - v[b + 1], v[a + 2] - v[b + 2]),
-                          (v[spin + a], v[spin + a + 1], v[spin + a + 2]), (v[spin + b], v[spin + b + 1], v[spin + b + 2]))
-                sizes = (ri, rj, ri - 0.5 * overlap, rj - 0.5 * overlap, r_eff, m_eff, overlap)
-                sliders = (laws.grain_grain_sliders[0][k], laws.grain_grain_sliders[1][k])
-                ft, ti, tj, losses, energy = GG_CONTACT(sliders, pairs.history, p, (n0, n1, n2), motion, sizes, f, dt)
-                account_friction(per_replica, r, 0, losses, energy)
-                pairs.held[p] = 1
-                f0, f1, f2 = f0 + ft[0], f1 + ft[1], f2 + ft[2]
+    if PARALLEL:  # every pair at once into per-pair rows, then summed per grain and replica in pair order
+        pair_contacts(grains, v, laws, constants, pairs, scratch.pair_code, scratch.pair_values)
+        worst = account_pairs(pairs, replica, per_replica, scratch.pair_code, scratch.pair_values, out)
+        gather_pair_forces(pairs, scratch)
+    else:
+        table, tangential, rolling = laws.grain_grain, laws.grain_grain_sliders[0], laws.grain_grain_sliders[1]
+        for p in range(pair_count):
+            code, force, ti, tj, scalars = pair_contact(p, grains, v, constants, first, second, pairs.history,
+                                                        pairs.held, table, tangential, rolling)
+            if code == APART:
+                continue
+            i, j = first[p], second[p]
+            worst = account_pair(per_replica, replica[i], code, scalars, worst, out, i, j)
+            if code == TOUCHING:
+                if GG_FRICTION:
+                    for k in range(3):
+                        torque[3 * i + k] += ti[k]
+                        torque[3 * j + k] += tj[k]
                 for k in range(3):
-                    torque[a + k] += ti[k]
-                    torque[b + k] += tj[k]
-            plus[3 * i] += f0
-            plus[3 * i + 1] += f1
-            plus[3 * i + 2] += f2
-            minus[3 * j] += f0
-            minus[3 * j + 1] += f1
-            minus[3 * j + 2] += f2
-            ratio = overlap / min(radius[i], radius[j])
-            if ratio > worst:
-                worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 0.0, i, j
-        elif GG_FRICTION:
-            release(pairs.history, pairs.held, p, per_replica, replica[i], 0, dt)
+                    plus[3 * i + k] += force[k]
+                    minus[3 * j + k] += force[k]
     for r in range(per_replica.shape[0]):  # grain–grain normal damping: what the pairs dissipated but by friction
         per_replica[r, POWER_SPLIT] = per_replica[r, POWER] - per_replica[r, POWER_SPLIT + 1] \
             - per_replica[r, POWER_SPLIT + 2]
-    for e in range(3 * n):  # plus becomes the total force (N)
-        plus[e] = 0.0 + (plus[e] - minus[e])
+    if not PARALLEL:
+        for e in range(3 * n):  # plus becomes the total force (N)
+            plus[e] = 0.0 + (plus[e] - minus[e])
     mark_near(x, radius, log.touching, base_z, constants.walls, near)
     if SURFACE_FRICTION:
         for i in range(n):  # a grain whose wall history must be released
@@ -88,16 +58,173 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     for i in range(n):
         if near[i]:
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-    inverse_mass, gravity = grains.inverse_mass, constants.gravity
-    for i in range(n):  # the accelerations; plus and minus are zeroed for the next call
+    accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
+    if ROTATION:  # the angular accelerations follow the accelerations
+        angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
+    out[OUT_WORST] = worst
+
+
+APART, TOUCHING, RELEASED = 0, 1, 2
+"""What ``pair_contact`` found: apart (nothing to add), touching, or apart with a contact history
+just released (its stored energy dissipated)."""
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def pair_contact(p, grains, v, constants, first, second, history, held, table, tangential, rolling):
+    """Pair p (``first[p]``, ``second[p]``, its history row and ``held`` flag) of the
+    ``PairList`` at the positions ``grains.position`` and velocities ``v``, with the grain–grain
+    law and sub-model tables (``Laws``; arrays, not the records, so that numba's threads can
+    take them):
+    (APART, TOUCHING or RELEASED; the force on the first grain (N; the second gets its
+    opposite); the torques on the first and second grain (N m); (damping power (W), elastic
+    energy (J), tangential and rolling losses (W), their springs' energy (J), overlap / smaller
+    radius)). Updates the pair's own history row and ``held`` flag only, so pairs may be
+    evaluated in any order or at once."""
+    x, radius, species = grains.position, grains.radius, grains.species
+    i, j = first[p], second[p]
+    zero = (0.0, 0.0, 0.0)
+    d0, d1, d2 = pair_displacement(x, i, j, constants.period)  # nearest images: positions are unwrapped
+    dist2 = d0 * d0 + d1 * d1 + d2 * d2
+    reach = radius[i] + radius[j]
+    if dist2 < reach * reach * TOUCH_MARGIN:  # else surely apart: no sqrt
+        dist = math.sqrt(dist2)
+        overlap = reach - dist
+        if overlap > 0.0:
+            n0, n1, n2 = d0 / dist, d1 / dist, d2 / dist
+            rate = -((v[3 * i] - v[3 * j]) * n0 + (v[3 * i + 1] - v[3 * j + 1]) * n1
+                     + (v[3 * i + 2] - v[3 * j + 2]) * n2)
+            k = species[i] * constants.species + species[j]  # the species pair's row of the parameter tables
+            pg = table[k]
+            ri, rj = radius[i], radius[j]
+            r_eff, m_eff = ri * rj / (ri + rj), 1.0 / (grains.inverse_mass[i] + grains.inverse_mass[j])
+            f = GG_FORCE(overlap, rate, pg, r_eff, m_eff)
+            power = damping_power(f, GG_FORCE(overlap, 0.0, pg, r_eff, m_eff), rate)
+            elastic = GG_ENERGY(overlap, pg, r_eff, m_eff)
+            f0, f1, f2 = f * n0, f * n1, f * n2
+            ratio = overlap / min(ri, rj)
+            if not GG_FRICTION:
+                return TOUCHING, (f0, f1, f2), zero, zero, (power, elastic, 0.0, 0.0, 0.0, ratio)
+            a, b, spin = 3 * i, 3 * j, 3 * radius.shape[0]
+            motion = ((v[a] - v[b], v[a + 1] - v[b + 1], v[a + 2] - v[b + 2]),
+                      (v[spin + a], v[spin + a + 1], v[spin + a + 2]), (v[spin + b], v[spin + b + 1], v[spin + b + 2]))
+            sizes = (ri, rj, ri - 0.5 * overlap, rj - 0.5 * overlap, r_eff, m_eff, overlap)
+            ft, ti, tj, losses, energy = GG_CONTACT((tangential[k], rolling[k]), history, p, (n0, n1, n2), motion,
+                                                    sizes, f, constants.dt)
+            held[p] = 1
+            return (TOUCHING, (f0 + ft[0], f1 + ft[1], f2 + ft[2]), ti, tj,
+                    (power, elastic, losses[0], losses[1], energy, ratio))
+    if GG_FRICTION:
+        was_held, losses = unhold(history, held, p, constants.dt)
+        if was_held:
+            return RELEASED, zero, zero, zero, (0.0, 0.0, losses[0], losses[1], 0.0, 0.0)
+    return APART, zero, zero, zero, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def account_pair(per_replica, r, code, scalars, worst, out, i, j):
+    """Add a touching or released pair's ``pair_contact`` scalars to replica r's sums (in the
+    order the sums always took them) and, touching, its overlap to the running largest
+    ``worst`` (``out`` then names pair i, j); returns the largest so far."""
+    power, elastic, tangential, rolling, energy, ratio = scalars
+    if code == TOUCHING:
+        per_replica[r, POWER] += power
+        per_replica[r, ELASTIC] += elastic
+        if GG_FRICTION:
+            account_friction(per_replica, r, 0, (tangential, rolling), energy)
+        if ratio > worst:
+            worst, out[OUT_KIND], out[OUT_A], out[OUT_B] = ratio, 0.0, i, j
+    else:
+        account_friction(per_replica, r, 0, (tangential, rolling), 0.0)
+    return worst
+
+
+@njit(**THREADED)
+def pair_contacts(grains, v, laws, constants, pairs, codes, values):
+    """``pair_contact`` of every pair of the list at once (threads), into ``codes`` and the
+    ``PAIR_VALUES`` columns of ``values`` (rows of apart pairs are left as they were). The loop
+    takes arrays and flat records only (numba's threads cannot take nested ones)."""
+    first, second, history, held = pairs.first, pairs.second, pairs.history, pairs.held
+    table, tangential, rolling = laws.grain_grain, laws.grain_grain_sliders[0], laws.grain_grain_sliders[1]
+    for p in prange(pairs.counts[0]):
+        code, force, ti, tj, scalars = pair_contact(p, grains, v, constants, first, second, history, held, table,
+                                                    tangential, rolling)
+        codes[p] = code
+        if code != APART:
+            for k in range(3):
+                values[p, k] = force[k]
+                values[p, 3 + k] = ti[k]
+                values[p, 6 + k] = tj[k]
+            for k in range(6):
+                values[p, 9 + k] = scalars[k]
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def account_pairs(pairs, replica, per_replica, codes, values, out):
+    """``account_pair`` of every pair in the list's order (one thread: the replicas' sums and
+    the largest overlap come out as from the loop over pairs); returns the largest overlap."""
+    worst = 0.0
+    for p in range(pairs.counts[0]):
+        code = codes[p]
+        if code != APART:
+            i, j = pairs.first[p], pairs.second[p]
+            scalars = (values[p, 9], values[p, 10], values[p, 11], values[p, 12], values[p, 13], values[p, 14])
+            worst = account_pair(per_replica, replica[i], code, scalars, worst, out, i, j)
+    return worst
+
+
+@njit(**THREADED)
+def gather_pair_forces(pairs, scratch):
+    """Each grain's pair forces into ``scratch.plus`` (the total, N) and its pair torques into
+    ``scratch.torque`` (threads over grains), each sum in the pair list's order: the forces as
+    the first grain, less those as the second; the torques as the second grain (its partners
+    of lower index, listed earlier), then as the first. So every sum takes its terms in the
+    order the loop over pairs adds them, for any number of threads (``PairIndex``)."""
+    codes, values, plus, torque = scratch.pair_code, scratch.pair_values, scratch.plus, scratch.torque
+    first_start, second_start, by_second = pairs.index  # arrays: numba's threads cannot take the records
+    for g in prange(first_start.shape[0] - 1):
+        force, spin = grain_pair_sums(g, codes, values, first_start, second_start, by_second)
+        for k in range(3):
+            plus[3 * g + k] = force[k]
+            if GG_FRICTION:
+                torque[3 * g + k] = spin[k]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def grain_pair_sums(g, codes, values, first_start, second_start, by_second):
+    """Grain g's total pair force (N) and pair torque (N m), each component summed in pair
+    order (see ``gather_pair_forces``). Not inlined: numba's threads cannot take the sums as
+    tuples updated in their loop."""
+    own, opposite, spin = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    for q in range(second_start[g], second_start[g + 1]):
+        p = by_second[q]
+        if codes[p] == TOUCHING:
+            opposite = add_row(opposite, values, p, 0)
+            if GG_FRICTION:
+                spin = add_row(spin, values, p, 6)
+    for p in range(first_start[g], first_start[g + 1]):
+        if codes[p] == TOUCHING:
+            own = add_row(own, values, p, 0)
+            if GG_FRICTION:
+                spin = add_row(spin, values, p, 3)
+    return (0.0 + (own[0] - opposite[0]), 0.0 + (own[1] - opposite[1]), 0.0 + (own[2] - opposite[2])), spin
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def add_row(sums, values, p, column):
+    """``sums`` (3 components) plus pair p's columns ``column`` .. ``column`` + 2 of ``values``."""
+    return sums[0] + values[p, column], sums[1] + values[p, column + 1], sums[2] + values[p, column + 2]
+
+
+@njit(**INLINED_OR_THREADED)
+def accelerations(acceleration, plus, minus, inverse_mass, gravity):
+    """The accelerations (m/s², flat 3N) from the force sums ``plus`` (N) and 1/m (1/kg), with
+    gravity (m/s², down); ``plus`` and ``minus`` are zeroed for the next force evaluation."""
+    for i in prange(inverse_mass.shape[0]):
         for k in range(3):
             acceleration[3 * i + k] = plus[3 * i + k] * inverse_mass[i]
             plus[3 * i + k] = 0.0
             minus[3 * i + k] = 0.0
         acceleration[3 * i + 2] -= gravity
-    if ROTATION:  # the angular accelerations follow the accelerations
-        angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
-    out[OUT_WORST] = worst
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

@@ -39,13 +39,13 @@ def account_friction(per_replica, r, kind, losses, energy):
     per_replica[r, ELASTIC] += energy
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(**THREADED)
 def angular_accelerations(angular, torque, inverse_inertia):
     """τ/I (rad/s², flat 3N) into ``angular`` from the torque sums (N m, flat 3N), which are
     zeroed for the next force evaluation, and 1/I (1/(kg m²), (N,)). Not inlined: LLVM
     vectorises this loop on its own, not inside the inlined force evaluation (0.4 µs of a
     40-grain step)."""
-    for i in range(inverse_inertia.shape[0]):
+    for i in prange(inverse_inertia.shape[0]):
         for k in range(3):
             angular[3 * i + k] = torque[3 * i + k] * inverse_inertia[i]
             torque[3 * i + k] = 0.0
@@ -53,14 +53,24 @@ def angular_accelerations(angular, torque, inverse_inertia):
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def release(history, held, row, per_replica, r, kind, dt):
-    """A contact of pair type ``kind`` that does not touch: zero its history row if ``held[row]``
-    (the row may be nonzero; cleared here); the energy its springs held (its last two columns,
-    J) is dissipated in this evaluation (replica r). A row that is not held is all zero: one
+    """A contact of pair type ``kind`` that does not touch: ``unhold`` its history row; the
+    energy its springs held is dissipated in this evaluation (replica r)."""
+    was_held, losses = unhold(history, held, row, dt)
+    if was_held:
+        account_friction(per_replica, r, kind, losses, 0.0)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def unhold(history, held, row, dt):
+    """(whether ``held[row]`` was set, the (tangential, rolling) power (W) that dissipates the
+    energy its springs held: their last two columns, J, over dt) of a contact that does not
+    touch; its history row is zeroed and no longer held. A row that is not held is all zero: one
     byte is read instead of the row."""
     if not held[row]:
-        return
+        return False, (0.0, 0.0)
     held[row] = 0
     columns = history.shape[1]
-    account_friction(per_replica, r, kind, (history[row, columns - 2] / dt, history[row, columns - 1] / dt), 0.0)
+    losses = (history[row, columns - 2] / dt, history[row, columns - 1] / dt)
     for c in range(columns):
         history[row, c] = 0.0
+    return True, losses

@@ -140,6 +140,8 @@ def refresh_pairs(x, far, grains, replicas, constants, pairs):
         return False
     if GG_FRICTION:
         carry_history(pairs, kept, found)
+    if PARALLEL:
+        index_pairs(pairs)
     counts[1] += 1
     for e in range(reference.shape[0]):
         reference[e] = x[e]
@@ -173,3 +175,29 @@ def carry_history(pairs, kept, found):
         pairs.held[p] = previous.held[q] if same else 0
         for c in range(pairs.history.shape[1]):
             pairs.history[p, c] = previous.history[q, c] if same else 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def index_pairs(pairs):
+    """Fill the ``PairIndex`` of the list's ``counts[0]`` pairs (sorted by first grain): where
+    each grain's pairs as the first grain start, and its pairs as the second grain in increasing
+    pair order (a counting sort). Also called after a checkpoint is restored."""
+    index, count = pairs.index, pairs.counts[0]
+    first_start, second_start, by_second = index.first_start, index.second_start, index.by_second
+    grains = first_start.shape[0] - 1
+    for g in range(grains + 1):
+        first_start[g] = 0
+        second_start[g] = 0
+    for p in range(count):  # counts per grain, shifted by one: the prefix sums are the starts
+        first_start[pairs.first[p] + 1] += 1
+        second_start[pairs.second[p] + 1] += 1
+    for g in range(grains):
+        first_start[g + 1] += first_start[g]
+        second_start[g + 1] += second_start[g]
+    for p in range(count):  # in increasing p, so each grain's list is in pair order
+        g = pairs.second[p]
+        by_second[second_start[g]] = p
+        second_start[g] += 1
+    for g in range(grains, 0, -1):  # the fill advanced each start to the next grain's: shift back
+        second_start[g] = second_start[g - 1]
+    second_start[0] = 0

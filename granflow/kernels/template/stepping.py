@@ -35,12 +35,39 @@ def kick(v, a, v_pred, e, finish, dt):
     return speed
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(**THREADED)
 def kick_drift(x, v, a, v_pred, finish, dt):
     """``kick`` and the drift x += dt v on every element (the rotations). Not inlined: LLVM
     vectorises this loop on its own, not split off the step loop's (0.7 µs of a 40-grain step)."""
-    for e in range(x.shape[0]):
+    for e in prange(x.shape[0]):
         x[e] = x[e] + dt * kick(v, a, v_pred, e, finish, dt)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2):
+    """``kick`` and the drift of position element e; returns whether it moved by more than
+    √``axis_limit2`` since the last pair build (as ``moved_too_far``)."""
+    position = x[e] + dt * kick(v, a, v_pred, e, finish, dt)
+    x[e] = position
+    d = position - reference[e]
+    return d * d > axis_limit2
+
+
+@njit(**THREADED)
+def kick_drift_blocks(x, v, a, v_pred, finish, dt, reference, axis_limit2, moved):
+    """``kick_drift_moved`` of every position element, by blocks split over the threads, each
+    block's count of moved elements into ``moved``; returns their total (an integer: the same
+    for any split)."""
+    size, blocks = reference.shape[0], moved.shape[0]
+    for block in prange(blocks):
+        count = 0
+        for e in range(block * size // blocks, (block + 1) * size // blocks):
+            count += kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2)
+        moved[block] = count
+    far = 0
+    for block in range(blocks):
+        far += moved[block]
+    return far
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -64,12 +91,12 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     done = steps
     for s in range(steps):
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
-        far = 0
-        for e in range(positions):
-            position = x[e] + dt * kick(v, a, v_pred, e, finish, dt)
-            x[e] = position
-            d = position - reference[e]
-            far += d * d > axis_limit2  # as moved_too_far
+        if PARALLEL:
+            far = kick_drift_blocks(x, v, a, v_pred, finish, dt, reference, axis_limit2, scratch.moved)
+        else:  # one loop: LLVM vectorises it, the count too
+            far = 0
+            for e in range(positions):
+                far += kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2)
         if ROTATION:  # the same kicks and drift, no pair-list test
             kick_drift(x[positions:], v[positions:], a[positions:], v_pred[positions:], finish, dt)
         if not refresh_pairs(x, far > 0, grains, replicas, constants, pairs):
