@@ -4,9 +4,8 @@
   from one or more sweep summaries (``granflow sweep``), one curve per summary, variant and set
   of other swept values (replicas averaged), and the same normalised by its plateau, the mean
   over ``PLATEAU`` (the paper: flat there, ~30% lower at 15 Hz, ~0 at 20 kHz).
-- ``plot_trajectories``: Fig. 5 — the bottom z − r of every grain and the base z_b over a few
-  base periods of one run, extended type II interactions highlighted if the run had the
-  collision_typing diagnostic (without it, grains and base only, with a warning).
+- ``plot_trajectories`` (``granflow.analysis.trajectories_plot``): Fig. 5 — one replica's
+  grains and the base over a few base periods of one run.
 - ``plot_contact_laws``: heat flux, granular temperature profile (the ``profiles`` diagnostic)
   and collision-type fractions side by side, one entry per variant of a sweep summary.
 - ``plot_contact_models``: heat flux, and the dissipation rate per base area split by pair type
@@ -36,7 +35,6 @@ from matplotlib.patches import Patch  # noqa: E402
 from granflow.analysis import single_particle_plots  # noqa: E402
 from granflow.analysis.single_particle_plots import DPI, TYPE_COLOURS, TYPE_LABELS  # noqa: E402
 from granflow.analysis.sweep_summary import SWEPT_KEY, column_source  # noqa: E402
-from granflow.config.fields import build_component  # noqa: E402
 from granflow.diagnostics.collision_types import COLLISION_TYPES  # noqa: E402
 from granflow.diagnostics.collisions import FRACTIONS  # noqa: E402
 from granflow.errors import InputError  # noqa: E402
@@ -46,12 +44,6 @@ from granflow.kernels.numpy_friction import MECHANISMS  # noqa: E402
 
 PLATEAU = (50.0, 5000.0)
 """Frequency band (Hz) whose mean flux is the plateau the flux is normalised by."""
-
-EXTENDED_CODE = COLLISION_TYPES.index("extended_II") + 1
-"""interaction_type code of an extended type II interaction."""
-
-INTERACTIONS = ("interaction_grain", "interaction_start", "interaction_contact_time", "interaction_type")
-"""The collision_typing results the trajectory figure marks."""
 
 FIGURES = {RUN: "granflow plot trajectories", SWEEP_SUMMARY: "granflow plot flux, contact-laws or contact-models",
            SINGLE_PARTICLE: "granflow plot single-particle"}
@@ -153,71 +145,6 @@ def plot_flux(summaries, path):
     right.axhline(1.0, color="black", lw=0.6)
     right.set(ylabel=f"q / mean q over {PLATEAU[0]:g} Hz - {PLATEAU[1]:g} Hz", title="normalised by the plateau")
     return save_figure(figure, path)
-
-
-def plot_trajectories(run, path, cycles=3.0, start=None):
-    """Fig. 5 from the run file ``run``: grains and base over ``cycles`` base periods from
-    ``start`` (s; default: the first frame), extended type II interactions in red."""
-    path = output_path(path)
-    result = open_kind(run, RUN)
-    period = _base_period(result)
-    typed = "collision_typing" in result.diagnostics
-    if not typed:
-        warnings.warn(f"{run}: the run had no collision_typing diagnostic, so its interactions are not marked "
-                      "(add {type: collision_typing} to its diagnostics to mark them)")
-    _, variables = read_dataset(run, ("time", "position", "grain_radius", "base_position",
-                                      *(INTERACTIONS if typed else ())))
-    time = variables["time"].value
-    first = time[0] if start is None else start
-    window = (time >= first) & (time <= first + cycles * period)
-    if window.sum() < 2:
-        raise InputError(f"{run}: fewer than two frames between {first:g} s and {first + cycles * period:g} s")
-    t, base = time[window], variables["base_position"].value[window]
-    bottom = variables["position"].value[window, :, 2] - variables["grain_radius"].value
-    figure, axis = plt.subplots(figsize=(11.0, 5.0))
-    axis.plot(t * 1e3, bottom * 1e3, color="tab:grey", lw=0.6, alpha=0.7)
-    axis.plot(t * 1e3, base * 1e3, color="black", lw=2.0, label="base z$_b$")
-    if typed:
-        present = ~np.ma.getmaskarray(variables["interaction_start"].value)  # an empty table is one masked entry
-        _mark_interactions(axis, {name: np.ma.getdata(variables[name].value)[present] for name in INTERACTIONS},
-                           t, base, bottom)
-    axis.plot([], [], color="tab:grey", lw=0.6, label="grain bottom z - r")
-    axis.set(xlabel="time t (ms)", ylabel="height (mm)",
-             title=f"{1.0 / period:g} Hz: {bottom.shape[1]} grains over {cycles:g} base periods")
-    axis.legend(fontsize=8, loc="upper right")
-    axis.grid(alpha=0.3)
-    return save_figure(figure, path)
-
-
-def _mark_interactions(axis, interactions, t, base, bottom):
-    """Mark the start of each interaction of the table ``interactions`` (INTERACTIONS -> arrays)
-    within the times ``t`` (s) on the base heights ``base``, and trace the grain bottoms
-    ``bottom`` (m) of the extended type II ones in red."""
-    starts = interactions["interaction_start"]
-    shown = (starts >= t[0]) & (starts <= t[-1])
-    for code, (colour, label) in enumerate(zip(TYPE_COLOURS, TYPE_LABELS), start=1):
-        chosen = shown & (interactions["interaction_type"] == code)
-        axis.scatter(starts[chosen] * 1e3, np.interp(starts[chosen], t, base) * 1e3, s=14, color=colour,
-                     zorder=4, label=f"{label} start ({chosen.sum()})")
-    for k in np.flatnonzero(shown & (interactions["interaction_type"] == EXTENDED_CODE)):
-        begin, end = starts[k], starts[k] + interactions["interaction_contact_time"][k]
-        inside = (t >= begin) & (t <= end)
-        segment = np.concatenate(([begin], t[inside], [end]))
-        axis.plot(segment * 1e3, np.interp(segment, t, bottom[:, int(interactions["interaction_grain"][k])]) * 1e3,
-                  color=TYPE_COLOURS[EXTENDED_CODE - 1], lw=2.5, zorder=3)
-    axis.plot([], [], color=TYPE_COLOURS[EXTENDED_CODE - 1], lw=2.5, label="extended type II contact")
-
-
-def _base_period(result):
-    """The base period (s) of the driver of the run file ``result``; an InputError if none."""
-    config = yaml.safe_load(result.attributes.get("config", "")) or {}
-    try:
-        driver = build_component("driver", config.get("driver"), "driver")
-    except InputError as exc:
-        raise InputError(f"{result.path}: cannot rebuild the run's driver: {exc}") from None
-    if not (math.isfinite(driver.period) and driver.period > 0):
-        raise InputError(f"{result.path}: the {driver.name} base of this run has no period to show cycles of")
-    return driver.period
 
 
 def plot_contact_laws(summary, path):

@@ -7,7 +7,8 @@
   granflow plot protocol SUMMARY.nc -o protocol.png [--estimator gross_heat_flux|net_heat_flux]
                                                                   the same per measurement window cut
                                                                   from a protocol sweep's run files
-  granflow plot trajectories RUN.nc -o fig5.png [--cycles 3]      Fig. 5 from one run's file
+  granflow plot trajectories RUN.nc -o fig5.png [--cycles 3] [--replica 0]
+                                                                  Fig. 5 from one run's file
   granflow plot contact-laws SUMMARY.nc -o laws.png               the variants of a sweep side by side
   granflow plot contact-models SUMMARY.nc -o models.png           flux and dissipation split per variant
   granflow plot single-particle SP.nc -o DIR                      Figs. 3-4 and the phase maps
@@ -45,6 +46,8 @@ def add_arguments(parser):
     trajectories.add_argument("--cycles", type=float, default=3.0, help="base periods shown (default: %(default)s)")
     trajectories.add_argument("--start", type=float, default=None,
                               help="first time shown, s (default: the first frame)")
+    trajectories.add_argument("--replica", type=int, default=0,
+                              help="the replica whose grains are shown, of a run of several (default: %(default)s)")
     laws = figures.add_parser("contact-laws", help="flux, granular temperature and collision types per variant")
     laws.add_argument("inputs", nargs=1, metavar="SUMMARY.nc", help="summary.nc of a sweep with variants")
     models = figures.add_parser("contact-models", help="flux and dissipation by pair type and mechanism (normal, "
@@ -82,7 +85,10 @@ def main(args):
     elif args.figure == "protocol":
         written = [_protocol(args)]
     elif args.figure == "trajectories":
-        written = [plots.plot_trajectories(args.inputs[0], args.output, cycles=args.cycles, start=args.start)]
+        from granflow.analysis.trajectories_plot import plot_trajectories
+
+        written = [plot_trajectories(args.inputs[0], args.output, cycles=args.cycles, start=args.start,
+                                     replica=args.replica)]
     elif args.figure == "contact-laws":
         written = [plots.plot_contact_laws(args.inputs[0], args.output)]
     elif args.figure == "contact-models":

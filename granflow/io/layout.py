@@ -46,6 +46,7 @@ def output_layout(simulation):
             "config": config_text(config),
             "time_step": simulation.dt,
             "backend": simulation.backend,
+            "threads": int(getattr(simulation.stepper, "threads", 1)),  # the compiled kernel's (numpy: one)
             **calibrated,
         },
     }

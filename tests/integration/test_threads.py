@@ -74,6 +74,25 @@ def test_a_10000_grain_bed_is_the_same_on_1_2_and_all_threads(config, radius_rat
             np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.validation
+def test_a_periodic_box_with_a_lid_moving_with_the_base_is_the_same_on_2_threads():
+    """A frictional bed of 3000 grains in a box periodic in x and y under a lid that moves with
+    the base: walls of every kind, minimum-image pairs across the periodic faces."""
+    overrides = ["run.backend=numba", "grains.count=3000", "grains.radius=1.15e-3", "grains.packing=0.1",
+                 "cell={type: box, size: [0.06, 0.06], periodic: [x, y], lid: {height: 0.06, moves_with_base: true}}"]
+    runs = []
+    for threads in (1, 2):
+        simulation = Simulation(load_config(FRICTION, [*overrides, f"run.threads={threads}"]))
+        simulation.start_integrator()
+        simulation.advance(3000)
+        runs.append(simulation)
+    assert runs[1].stepper.threads == 2 and runs[0].stepper.neighbour_builds > 1
+    for a, b in zip(outcome(runs[0]), outcome(runs[1])):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(runs[0].lid_work, runs[1].lid_work)
+    np.testing.assert_array_equal(runs[0].stepper.grains.lid_history, runs[1].stepper.grains.lid_history)
+
+
 def test_auto_is_the_cores_for_large_beds_and_one_for_small_ones():
     assert resolve_threads("auto", 40) == 1
     assert resolve_threads("auto", PARALLEL_MIN_GRAINS) == available_cores()

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from granflow.analysis import plots
+from granflow.analysis import plots, trajectories_plot
 from granflow.analysis.sweep_summary import RUN_COLUMNS, write_summary
 from granflow.cli import main as cli_main
 from granflow.commands import plot as command
@@ -94,9 +94,9 @@ def test_plateau_and_done_rows(tmp_path):
 
 def test_trajectory_figure(tmp_path):
     synthetic_run(tmp_path / "run.nc")
-    assert_png(plots.plot_trajectories(tmp_path / "run.nc", tmp_path / "fig5.png", cycles=3))
+    assert_png(trajectories_plot.plot_trajectories(tmp_path / "run.nc", tmp_path / "fig5.png", cycles=3))
     with pytest.raises(InputError, match="fewer than two frames"):
-        plots.plot_trajectories(tmp_path / "run.nc", tmp_path / "none.png", start=10.0)
+        trajectories_plot.plot_trajectories(tmp_path / "run.nc", tmp_path / "none.png", start=10.0)
 
 
 def test_contact_law_figure(tmp_path):
@@ -162,7 +162,7 @@ def test_contact_model_figure_needs_variants_and_a_dissipation_split(tmp_path):
 def test_trajectories_without_collision_typing_draws_grains_and_base(tmp_path):
     run = synthetic_run(tmp_path / "run.nc", diagnostics=("heat_flux",))
     with pytest.warns(UserWarning, match="no collision_typing diagnostic, so its interactions are not marked"):
-        assert_png(plots.plot_trajectories(run, tmp_path / "fig5.png"))
+        assert_png(trajectories_plot.plot_trajectories(run, tmp_path / "fig5.png"))
 
 
 def test_figures_name_the_diagnostic_a_summary_lacks(tmp_path):
@@ -236,3 +236,17 @@ def test_single_particle_figures_of_a_run_is_one_line(tmp_path, capsys):
     assert cli_main(["plot", "single-particle", str(run), "-o", str(tmp_path / "figures")]) == 2
     assert capsys.readouterr().err == (f"granflow: error: {run}: a run output, not a single-particle analysis "
                                        "(draw it with granflow plot trajectories)\n")
+
+
+def test_trajectories_of_one_replica(tmp_path, capsys):
+    """A run of two replicas (two grains each): replica 1's grains and interactions are drawn;
+    a replica the file does not hold is one line."""
+    run = synthetic_run(tmp_path / "run.nc")
+    with netCDF4.Dataset(run, "a") as ds:
+        ds.createVariable("grain_replica", "i4", ("grain",))[:] = [0, 0, 1, 1]
+        ds.createVariable("interaction_replica", "i4", ("interaction",))[:] = [0, 1, 1]
+        ds["interaction_grain"][:] = [0, 1, 1]  # within its replica
+    assert cli_main(["plot", "trajectories", str(run), "-o", str(tmp_path / "r1.png"), "--replica", "1"]) == 0
+    assert_png(tmp_path / "r1.png")
+    assert cli_main(["plot", "trajectories", str(run), "-o", str(tmp_path / "r2.png"), "--replica", "2"]) == 2
+    assert "--replica: " in capsys.readouterr().err and not (tmp_path / "r2.png").exists()
