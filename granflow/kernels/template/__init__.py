@@ -12,5 +12,9 @@ the order of ``FRAGMENTS``, into one generated module per combination of laws:
   grain–base episode log and the per-replica accumulators;
 - ``stepping.py``: the entry points: ``evaluate`` (one force evaluation) and the fused step
   loops ``run_verlet`` and ``run_gear``.
+
+The same fragments make the single-thread kernel and the threaded one (the header's
+``PARALLEL``; ``granflow.kernels.threads``), which differ only where a loop runs on numba's
+threads: the loop over pairs, the per-grain pair sums, and the per-element loops.
 """
 FRAGMENTS = ("pair_search.py", "friction.py", "contact_forces.py", "stepping.py")

@@ -10,9 +10,13 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     ``Accumulators`` ``totals`` (``out``, ``per_replica``).
 
     ``pairs`` is the current ``PairList`` (its ``counts[0]`` pairs); ``scratch.plus`` and
-    ``scratch.minus`` must be zero on entry and are left zero. The per-grain work runs in flat
-    loops that vectorise; only grains that may touch a wall (the header's ``mark_near``), are
-    still in a base episode or hold a wall history take the branchy path (``wall_contacts``)."""
+    ``scratch.minus`` must be zero on entry and are left zero. Each pair is ``pair_contact``: the
+    single-thread kernel adds its result at once, the threaded one (``PARALLEL``) evaluates every
+    pair on the threads into per-pair rows and then sums them per replica and per grain in pair
+    order, so both give the same sums. The per-grain work runs in flat loops that vectorise; only
+    grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
+    a wall history take the branchy path (``wall_contacts``, on one thread: its sums and the
+    episode log are in grain order)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
