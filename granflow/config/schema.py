@@ -32,10 +32,9 @@ class RunSection:
                          minimum=0, exclusive_minimum=True)
     replicas: int = number(1, doc="independent beds advanced together in one state (replica r: seed + r)",
                            integer=True, minimum=1)
-    threads: object = number("auto", doc="threads of the compiled kernel, or 'auto': the cores the process may use "
-                                         "for a bed of 4096 grains or more, else one (one per worker in a sweep); "
-                                         "results are the same for any count", integer=True, minimum=1,
-                             keyword="auto")
+    threads: object = number("auto", doc="threads of the compiled kernel, or 'auto' (one, for now: "
+                                         "granflow.kernels.threads); results are the same for any count",
+                             integer=True, minimum=1, keyword="auto")
 
 
 @attrs.frozen

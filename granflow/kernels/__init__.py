@@ -35,7 +35,7 @@ def _compiled_stepper(simulation):
     from granflow.kernels.numba_backend import NumbaStepper, kernel_source, kernel_variants, load_kernels
     from granflow.kernels.threads import resolve_threads
 
-    threads = resolve_threads(simulation.config.run.threads, simulation.state.count)
+    threads = resolve_threads(simulation.config.run.threads)
     law_classes, frictions, cell = kernel_variants(simulation.config)
     source, digest = kernel_source(law_classes, frictions, cell, parallel=threads > 1)
     key = simulation.integrator.kernel

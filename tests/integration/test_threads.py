@@ -8,7 +8,7 @@ from granflow.benchmark import bed_simulation
 from granflow.config import load_config
 from granflow.errors import ConfigError
 from granflow.io.layout import run_identity
-from granflow.kernels.threads import PARALLEL_MIN_GRAINS, available_cores, resolve_threads
+from granflow.kernels.threads import available_cores, resolve_threads
 from granflow.simulation import Simulation
 from tests.conftest import CONFIGS
 
@@ -93,10 +93,9 @@ def test_a_periodic_box_with_a_lid_moving_with_the_base_is_the_same_on_2_threads
     np.testing.assert_array_equal(runs[0].stepper.grains.lid_history, runs[1].stepper.grains.lid_history)
 
 
-def test_auto_is_the_cores_for_large_beds_and_one_for_small_ones():
-    assert resolve_threads("auto", 40) == 1
-    assert resolve_threads("auto", PARALLEL_MIN_GRAINS) == available_cores()
-    assert resolve_threads(1, 10**6) == 1
+def test_auto_is_one_thread_until_the_threaded_kernel_is_faster():
+    assert resolve_threads("auto") == 1 and resolve_threads(1) == 1
+    assert resolve_threads(available_cores()) == available_cores()
 
 
 @pytest.mark.parametrize("overrides, message", [

@@ -56,9 +56,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         for e in range(3 * n):  # plus becomes the total force (N)
             plus[e] = 0.0 + (plus[e] - minus[e])
     mark_near(x, radius, log.touching, base_z, constants.walls, near)
-    if SURFACE_FRICTION:
-        for i in range(n):  # a grain whose wall history must be released
-            near[i] = near[i] | holds_wall_history(grains, i, n)
+    if SURFACE_FRICTION:  # a grain whose wall history must be released
+        mark_wall_histories(grains, near)
     for i in range(n):
         if near[i]:
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
@@ -185,32 +184,35 @@ def gather_pair_forces(pairs, scratch):
     order the loop over pairs adds them, for any number of threads (``PairIndex``)."""
     codes, values, plus, torque = scratch.pair_code, scratch.pair_values, scratch.plus, scratch.torque
     first_start, second_start, by_second = pairs.index  # arrays: numba's threads cannot take the records
-    for g in prange(first_start.shape[0] - 1):
-        force, spin = grain_pair_sums(g, codes, values, first_start, second_start, by_second)
-        for k in range(3):
-            plus[3 * g + k] = force[k]
-            if GG_FRICTION:
-                torque[3 * g + k] = spin[k]
+    grains = first_start.shape[0] - 1
+    blocks = scratch.moved.shape[0]  # the drift's blocks: a few per thread
+    for block in prange(blocks):
+        gather_block(block * grains // blocks, (block + 1) * grains // blocks, codes, values, first_start,
+                     second_start, by_second, plus, torque)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def grain_pair_sums(g, codes, values, first_start, second_start, by_second):
-    """Grain g's total pair force (N) and pair torque (N m), each component summed in pair
-    order (see ``gather_pair_forces``). Not inlined: numba's threads cannot take the sums as
-    tuples updated in their loop."""
-    own, opposite, spin = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    for q in range(second_start[g], second_start[g + 1]):
-        p = by_second[q]
-        if codes[p] == TOUCHING:
-            opposite = add_row(opposite, values, p, 0)
+def gather_block(begin, end, codes, values, first_start, second_start, by_second, plus, torque):
+    """``gather_pair_forces`` of grains ``begin`` to ``end`` − 1: each one's total pair force (N)
+    and pair torque (N m), each component summed in pair order. A function of its own: numba's
+    threads cannot take sums kept as tuples in their loop, and one call per block costs nothing."""
+    for g in range(begin, end):
+        own, opposite, spin = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+        for q in range(second_start[g], second_start[g + 1]):
+            p = by_second[q]
+            if codes[p] == TOUCHING:
+                opposite = add_row(opposite, values, p, 0)
+                if GG_FRICTION:
+                    spin = add_row(spin, values, p, 6)
+        for p in range(first_start[g], first_start[g + 1]):
+            if codes[p] == TOUCHING:
+                own = add_row(own, values, p, 0)
+                if GG_FRICTION:
+                    spin = add_row(spin, values, p, 3)
+        for k in range(3):
+            plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
             if GG_FRICTION:
-                spin = add_row(spin, values, p, 6)
-    for p in range(first_start[g], first_start[g + 1]):
-        if codes[p] == TOUCHING:
-            own = add_row(own, values, p, 0)
-            if GG_FRICTION:
-                spin = add_row(spin, values, p, 3)
-    return (0.0 + (own[0] - opposite[0]), 0.0 + (own[1] - opposite[1]), 0.0 + (own[2] - opposite[2])), spin
+                torque[3 * g + k] = spin[k]
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
@@ -308,14 +310,15 @@ def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, total
     return worst
 
 
-@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def holds_wall_history(grains, i, n):
-    """Whether grain i may hold a nonzero history row with some wall (its ``held`` flags)."""
-    held = False
+@njit(**INLINED_OR_THREADED)
+def mark_wall_histories(grains, near):
+    """near[i] also where grain i may hold a nonzero history row with some wall (its ``held``
+    flags, row s N + i of the s-th wall of a pair type: each wall's rows are read in order)."""
+    n = grains.radius.shape[0]
     for flags in (grains.wall_held, grains.base_held, grains.lid_held):
-        for row in range(i, flags.shape[0], n):
-            held = held | (flags[row] != 0)
-    return held
+        for s in range(flags.shape[0] // n):
+            for i in prange(n):
+                near[i] = near[i] | (flags[s * n + i] != 0)
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
