@@ -32,6 +32,8 @@ def lowered_bed(load_paper, backend, *overrides):
 def test_each_replica_is_the_run_with_its_seed(load_paper, tmp_path, backend, extra):
     """Also on a bed resting on a base too gentle to throw it, whose grains touch it at the end: each
     replica's diagnostics close their own grains' open episodes, and no other replica's."""
+    if extra and backend == "numpy":
+        pytest.skip("the close-out at the end is the diagnostics', the same on both backends: run on numba only")
     combined = lowered_bed(load_paper, backend, f"run.replicas={REPLICAS}", *extra)
     summary = combined.run(tmp_path / "replicas.nc", progress=False)
     singles = []
