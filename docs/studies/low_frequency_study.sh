@@ -15,7 +15,9 @@ executor=(--workers 2)
 hypotheses=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --workers|--scheduler) executor=("$1" "$2"); shift 2 ;;
+    --workers|--scheduler)
+      [ $# -ge 2 ] || { echo "low_frequency_study.sh: $1 needs a value" >&2; exit 2; }
+      executor=("$1" "$2"); shift 2 ;;
     -*) echo "low_frequency_study.sh: unknown option $1 (known: --workers N, --scheduler ADDRESS)" >&2; exit 2 ;;
     *) hypotheses+=("$1"); shift ;;
   esac
