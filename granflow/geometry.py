@@ -11,24 +11,27 @@ from granflow.kernels.contact_geometry import minimum_image
 _INSERTION_ATTEMPTS = 2000
 
 
-def initial_bed(config, stroke, seed):
-    """The bed a run with ``seed`` starts from, for a base rising to ``stroke`` (m): positions (m)
-    and velocities (m/s), (N, 3) each, then radii (m), masses (kg) and species indices, (N,) each.
-    Radii are drawn first (``config.grains.draw``), then the grains inserted into the cell above
-    the top of the base's stroke, then their velocities drawn (Gaussian components of RMS speed
-    ``initial_speed`` per species), all from one generator."""
+def initial_bed(config, seed):
+    """The bed a run with ``seed`` starts from: positions (m) and velocities (m/s), (N, 3) each,
+    then radii (m), masses (kg) and species indices, (N,) each. Radii are drawn first
+    (``config.grains.draw``), then the grains inserted into the cell (``insert_grains``, for the
+    driver's stroke and its base's height at t = 0), then their velocities drawn (Gaussian
+    components of RMS speed ``initial_speed`` per species), all from one generator."""
     grains, cell, rng = config.grains, config.cell, np.random.default_rng(seed)
     radius, mass, species = grains.draw(rng)
     cell.check(float(radius.max()), 2.0 * float(radius.max()) + config.run.skin * float(radius.min()),
                grains.key(int(species[np.argmax(radius)]), "radius"))
-    position = insert_grains(radius, cell, stroke, grains.packing, rng)
+    driver = config.driver
+    position = insert_grains(radius, cell, driver.stroke, driver.scalar_motion(0.0)[0], grains.packing, rng)
     scale = grains.per_grain("initial_speed")[:, None] / math.sqrt(3.0)
     return position, rng.normal(scale=scale, size=(grains.count, 3)), radius, mass, species
 
 
-def insert_grains(radius, cell, stroke, packing, rng):
+def insert_grains(radius, cell, stroke, start, packing, rng):
     """Random non-overlapping centres (m), shape (N, 3), for grains of radii ``radius`` (m, (N,))
-    in ``cell`` (a ``granflow.cells.Cell``) above the top ``stroke`` (m) of the base's stroke.
+    in ``cell`` (a ``granflow.cells.Cell``) above the top ``stroke`` (m) of the base's stroke,
+    or, under a lid that moves with the base, above the base where it is at the start, at height
+    ``start`` (m): the space between base and lid is then ``lid.height`` at every phase.
 
     In an open cell the grains are inserted into a column of ``cell.column_height`` (at solid
     fraction ``packing``); under a lid, into the whole space below it, and in a cell without a
@@ -39,7 +42,8 @@ def insert_grains(radius, cell, stroke, packing, rng):
     """
     count, largest = len(radius), float(radius.max())
     _, draw = cell.lateral(largest)
-    floor = stroke  # (0 for a cell without a base: its driver is static)
+    moving_lid = cell.lid is not None and cell.lid.moves_with_base
+    floor = start if moving_lid else stroke  # (0 for a cell without a base: its driver is static)
     top, fill = cell.insertion_height(floor, stroke)
     if cell.lid is not None:
         check_lid_fits(cell, grain_volume(radius), largest, floor, stroke)

@@ -115,7 +115,7 @@ class Simulation:
                              for r in range(self.replicas)]
         self.diagnostics = [[attrs.evolve(d) for d in config.diagnostics] for _ in self.replica_list]
         self.replica_of = np.repeat(np.arange(self.replicas), grains.count)
-        beds = [initial_bed(config, self.driver.stroke, replica.seed) for replica in self.replica_list]
+        beds = [initial_bed(config, replica.seed) for replica in self.replica_list]
         radius, mass = (np.concatenate([bed[k] for bed in beds]) for k in (2, 3))
         factor = np.tile(grains.per_grain("inertia_factor"), self.replicas)
         inertia = factor * mass * radius**2 if config.rotating else None

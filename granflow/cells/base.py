@@ -23,7 +23,8 @@ never as code of its own in a loop:
     grains of radii ``radius`` (m, array) are inserted into (by default that at which they fill a
     solid fraction ``packing`` of it).
 ``insertion_height(floor, stroke)``
-    the top (m) below which inserted grains must lie (``inf``: no limit), and whether the grains
+    the top (m) below which grains inserted on a base at height ``floor`` (m) must lie (``inf``:
+    no limit), for a base rising to ``stroke`` (m), and whether the grains
     fill the whole height from the floor (under a lid; a cell without a floor: a gas) rather
     than a column of ``grains.packing``.
 ``check(largest_radius, cutoff, grain_key)``
@@ -107,6 +108,10 @@ class Lid:
     def lowest(self, stroke):
         """The lowest height (m) the lid reaches (the base's lowest position is 0)."""
         return self.height if self.moves_with_base else stroke + self.height
+
+    def above(self, base, stroke):
+        """The lid's height (m) when the base is at height ``base`` (m)."""
+        return base + self.height if self.moves_with_base else stroke + self.height
 
 
 @attrs.frozen(eq=False)
@@ -231,10 +236,11 @@ class Cell:
         return tuple(pair for pair in SURFACE_PAIR_TYPES if any(wall.pair == pair for wall in self.walls(stroke)))
 
     def insertion_height(self, floor, stroke):
-        """(top, fill): inserted grains lie below ``top`` (m), and fill the whole height from
-        ``floor`` (m) when ``fill``: under a lid, the space below its lowest position; in an
-        open cell, a column of ``grains.packing`` on the floor (top unbounded, fill False)."""
-        return (self.lid.lowest(stroke), True) if self.lid is not None else (math.inf, False)
+        """(top, fill): grains inserted on a base at height ``floor`` (m) lie below ``top`` (m),
+        and fill the whole height from the floor when ``fill``: under a lid, the space below it
+        (a lid moving with the base is ``height`` above the floor); in an open cell, a column of
+        ``grains.packing`` on the floor (top unbounded, fill False)."""
+        return (self.lid.above(floor, stroke), True) if self.lid is not None else (math.inf, False)
 
     def to_dict(self):
         from granflow.config.fields import component_dict
@@ -268,7 +274,7 @@ grains' volume may fill: random sequential insertion jams near 0.38."""
 def check_lid_fits(cell, volume, radius_max, floor, stroke):
     """A ConfigError at ``cell.lid.height`` if grains of total ``volume`` (m³), radius up to
     ``radius_max`` (m), fill more than ``MAX_LID_FILL`` of the space their centres may take between
-    ``floor`` (m) and the lid's lowest position."""
+    ``floor`` (m) and the lid (where it is when the base is at ``floor``)."""
     top, _ = cell.insertion_height(floor, stroke)
     area, _ = cell.lateral(radius_max)
     space = area * (top - floor - 2.0 * radius_max)

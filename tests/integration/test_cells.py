@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from granflow.config import load_config
+from granflow.geometry import initial_bed
 from granflow.simulation import Simulation
 from tests.conftest import CONFIGS
 from tests.integration.test_edges import interrupted  # noqa: F401 (a fixture)
@@ -110,6 +111,16 @@ def test_a_lid_moving_with_the_base_works_on_the_bed_and_the_balance_closes(tmp_
     summary = Simulation(config).run(progress=False)
     assert summary["total_lid_work"] != 0.0 and summary["dissipated_energy_grain_lid_normal"] > 0.0
     assert abs(summary["energy_balance_residual"]) < 1e-3
+
+
+def test_a_lid_moving_with_the_base_holds_the_bed_whatever_the_stroke():
+    """At 15 Hz the stroke (16.2 mm) is most of the lid's 20 mm: the bed is inserted between the
+    base where it is at t = 0 and the lid above it, not above the top of the stroke."""
+    config = load_config(R115, [MOVING_LID, "driver.frequency=15"])
+    assert config.driver.stroke > 0.015
+    position, _, radius, _, _ = initial_bed(config, 1)
+    base = config.driver.scalar_motion(0.0)[0]
+    assert np.all(position[:, 2] - radius >= base) and np.all(position[:, 2] + radius <= base + 0.02)
 
 
 def lidded(load_paper, backend):

@@ -106,7 +106,7 @@ def test_dt_auto_is_set_by_the_shortest_species_pair():
 def test_polydisperse_insertion_places_largest_first_without_overlap_in_the_cell():
     rng = np.random.default_rng(3)
     radius = np.concatenate([np.full(300, 1e-3), np.full(3, 4e-3), rng.uniform(1e-3, 2e-3, 100)])
-    x = insert_grains(radius, Cylinder(radius=0.02), 0.0, 0.2, np.random.default_rng(5))
+    x = insert_grains(radius, Cylinder(radius=0.02), 0.0, 0.0, 0.2, np.random.default_rng(5))
     d = np.linalg.norm(x[:, None] - x[None], axis=2) - (radius[:, None] + radius[None])
     np.fill_diagonal(d, 1.0)
     assert d.min() >= 0.0

@@ -1,11 +1,12 @@
 """The low-frequency study's sweep configs (issue 18) keep the study's rules: every point valid,
 the frequencies the issue asks for, at least 250 whole base periods measured, replicas for the
-error bars, and the diagnostics the figures read."""
+error bars, the diagnostics the figures read, and a bed that fits its cell at every point."""
 import math
 
 import pytest
 
 from granflow.analysis.sweep import expand, load_sweep
+from granflow.geometry import initial_bed
 from tests.conftest import CONFIGS
 
 STUDY = sorted((CONFIGS / "studies" / "low_frequency").glob("h*.yaml"))
@@ -33,3 +34,10 @@ def test_every_point_keeps_the_rules(path):
         assert {d.name for d in config.diagnostics} >= {"heat_flux", "collision_typing", "flux_estimators"}
         intervals = config.run.duration / config.output.interval
         assert math.isclose(intervals, round(intervals), rel_tol=1e-9), point.name
+
+
+@pytest.mark.parametrize("path", STUDY, ids=[path.stem for path in STUDY])
+def test_every_point_inserts_its_bed(path):
+    """The checks that come with insertion (a lid high enough to hold the bed at this stroke)."""
+    for point in expand(load_sweep(path)):
+        initial_bed(point.config, point.config.run.seed)
