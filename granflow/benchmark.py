@@ -42,15 +42,18 @@ def bed_simulation(config_path, grains, overrides=(), radius_ratio=None):
 
 def step_cost(simulation, steps, repeats, started=False):
     """Median wall time per step in s over ``repeats`` blocks of ``steps`` steps (the integrator
-    is started first unless ``started``)."""
+    is started first unless ``started``). On the lammps backend, the time inside LAMMPS' runs
+    (``LammpsStepper.run_seconds``): its steps, not granflow's reading of the state after each
+    block (one force evaluation in numpy, which a run does once per output interval)."""
     s = simulation
     if not started:
         s.start_integrator()
+    clock = (lambda: s.stepper.run_seconds) if s.backend == "lammps" else time.perf_counter
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         s.advance(steps)
-        times.append((time.perf_counter() - start) / steps)
+        times.append((clock() - start) / steps)
     return statistics.median(times)
 
 
@@ -62,11 +65,13 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
     ``threads`` (``run.threads``; the numba backend's) is timed on the same settled bed, one
     after the other in turn, each figure the median of its ``repeats`` blocks. With ``replicas``
     > 1 each step advances that many beds; with ``radius_ratio`` the beds are bidisperse
-    (``bed_simulation``)."""
+    (``bed_simulation``). On ``lammps`` the threads column is LAMMPS' MPI ranks (``mpirun -n K
+    granflow bench --backends lammps``), and the bed runs without diagnostics or checkpoints."""
     rows = []
+    own = ["output.checkpoint_interval=null", "diagnostics=[]"] if backend == "lammps" else []
     for grains in sizes:
         beds = [bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}", f"run.replicas={replicas}",
-                                                     f"run.threads={count}"], radius_ratio) for count in threads]
+                                                     f"run.threads={count}", *own], radius_ratio) for count in threads]
         for bed in beds:
             step_cost(bed, 20, 1)  # the first steps pay one-off costs (imports, compiling, the first pair build)
         settle = step_cost(beds[-1], 20, 1, started=True)
@@ -78,9 +83,10 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
         for _ in range(repeats):  # alternating: a slower spell of the machine hits every thread count
             for count, bed in zip(threads, beds):
                 costs[count].append(step_cost(bed, steps, 1, started=True))
-        for count in threads:
+        for count, bed in zip(threads, beds):
             cost = statistics.median(costs[count])
-            rows.append((grains, replicas, count, cost * 1e6, 1.0 / cost, grains * replicas / cost))
+            workers = bed.stepper.ranks if backend == "lammps" else count
+            rows.append((grains, replicas, workers, cost * 1e6, 1.0 / cost, grains * replicas / cost))
     return rows
 
 

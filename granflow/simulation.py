@@ -181,11 +181,11 @@ class Simulation:
         run removes its own. A checkpoint resumes only the file of its run (``run_id``).
         """
         from granflow.io.layout import output_layout, run_identity
-        from granflow.io.run_outputs import RunOutputs
+        from granflow.io.run_outputs import NoOutputs, RunOutputs
 
         path = output or self.config.output.path
         plan = self._plan()
-        writer = RunOutputs(self.config.output, self.registry)
+        writer = RunOutputs(self.config.output, self.registry) if self.stepper.writes_output else NoOutputs()
         self.run_id = run_identity(self)
         if resume:
             saved = resume_state(path, writer.record)
@@ -365,11 +365,13 @@ class Simulation:
         for name, (value, units, long_name) in self.driver.summary().items():
             summary[name] = Variable(value, units, long_name)
         change = sum(self.energies()) - sum(energy_start)
-        balances = [balance_variables(float(self.base_work[r]), float(self.dissipated[r]), change[r], duration,
+        measured = self.stepper.measures_dissipation  # else inferred from the balance: no residual, no split
+        dissipated = self.dissipated if measured else np.full(self.replicas, np.nan)
+        balances = [balance_variables(float(self.base_work[r]), float(dissipated[r]), change[r], duration,
                                       self.base_area, float(self.lid_work[r]) if self.moving_lid else None,
                                       has_base="grain_base" in self.config.pair_types)
                     for r in range(self.replicas)]
-        for balance, losses in zip(balances, self.losses):
+        for balance, losses in zip(balances, self.losses if measured else np.full_like(self.losses, np.nan)):
             balance.update(dissipation_variables(losses, self._mechanisms()))
         warn_if_unbalanced([balance["energy_balance_residual"].value for balance in balances])
         results = [[diagnostic.results() for diagnostic in diagnostics] for diagnostics in self.diagnostics]

@@ -320,7 +320,7 @@ def _check_insertion(cell, radius, stroke):
     """The insertion check; the heights (m) of centres of grains of ``radius``, as ``insert_grains`` has them."""
     _value("insertion", lambda: cell.check(radius, 2.1 * radius, "grains.radius"),
            f" (check refuses grains of radius {radius:g} m: pass check_cell a radius the cell fits)")
-    floor = stroke  # as insert_grains has it
+    floor = stroke  # insert_grains' floor (the top of the stroke; a lid moving with the base is above it there)
     result = _value("insertion", lambda: cell.insertion_height(floor, stroke))
     _require("insertion", isinstance(result, tuple) and len(result) == 2 and _is_number(result[0])
              and result[1] in (True, False) and result[0] > floor + 2.0 * radius
@@ -349,7 +349,7 @@ def _check_lateral(cell, walls, radius, stroke, heights, rng):
                      lambda k: f"draw({r:g}, rng) must give a centre (x, y) of two finite numbers, got {centres[k]!r}")
             z = heights[0] - radius + r + (heights[1] - heights[0]) * rng.random(_DRAWS)
             grains = _Grains(np.column_stack([centres, z]), np.zeros((_DRAWS, 3)), np.full(_DRAWS, r),
-                             stroke * np.minimum(2.0 * rng.random(_DRAWS), 1.0), np.zeros(_DRAWS))  # half at the top
+                             np.full(_DRAWS, stroke), np.zeros(_DRAWS))  # walls that move where the floor is
             for wall in walls:
                 placed = grains if wall.moves_with_base else attrs.evolve(grains, shift=0.0 * grains.shift)
                 overlap = _on_wall(wall, _overlap, wall.primitive, placed, wall.parameters, "lateral")

@@ -1,6 +1,6 @@
 """Time the step loop: µs per step for the paper's bed, and for wider beds."""
 
-BACKENDS = ("numpy", "numba", "auto")
+BACKENDS = ("numpy", "numba", "auto", "lammps")
 """The values of ``run.backend`` that ``--backends`` may list."""
 
 
@@ -8,7 +8,8 @@ def add_arguments(parser):
     parser.add_argument("--config", default="configs/sheikh2015.yaml", help="bed config (default: %(default)s)")
     parser.add_argument("--sizes", default="40,1000,10000", help="comma-separated grain counts (1e4 style allowed)")
     parser.add_argument("--repeats", type=int, default=5, help="timed blocks per size (the median is shown)")
-    parser.add_argument("--backends", default="numpy,numba", help="comma-separated backends")
+    parser.add_argument("--backends", default="numpy,numba", help="comma-separated backends (numpy, numba, auto, "
+                        "lammps: on the ranks of mpirun -n K, shown in the threads column)")
     parser.add_argument("--replicas", default="1", help="comma-separated replica counts (run.replicas)")
     parser.add_argument("--threads", default="1", help="comma-separated thread counts of the numba backend "
                         "(run.threads), each timed on the same bed in turn")
@@ -30,15 +31,22 @@ def main(args):
     for backend in backends:
         if backend not in BACKENDS:
             raise InputError(f"--backends: {backend!r} is not a backend (known: {', '.join(BACKENDS)})")
-    if threads != (1,) and "numpy" in backends:
-        raise InputError("--threads: threads are the numba backend's; give --backends numba")
-    if args.radius_ratio is not None:
+    if threads != (1,) and ({"numpy", "lammps"} & set(backends)):
+        raise InputError("--threads: threads are the numba backend's; give --backends numba (LAMMPS runs on the "
+                         "ranks of mpirun -n K)")
+    report = True
+    if "lammps" in backends:  # on several MPI ranks, the first reports
+        from granflow.lammps.library import world_rank
+
+        report = world_rank() == 0
+    if args.radius_ratio is not None and report:
         print(f"bidisperse beds: grains and grains {args.radius_ratio:g} times larger, in equal volumes", flush=True)
     for backend in backends:
         rows = [row for replicas in replica_counts
                 for row in bench_table(args.config, sizes, args.repeats, backend=backend, replicas=replicas,
                                        radius_ratio=args.radius_ratio, threads=threads)]
-        print(format_table(rows, backend), flush=True)
+        if report:
+            print(format_table(rows, backend), flush=True)
     return 0
 
 

@@ -23,9 +23,10 @@ def main(args):
         summary = simulation.run(output=output, progress=args.progress, resume=args.resume)
     except OSError as exc:  # the device filled up, or the file or its folder became unwritable, mid-run
         raise InputError(f"{output}: cannot write the output ({exc.strerror or exc})") from None
-    print(f"wrote {output}: {simulation.step_count} steps of dt = {simulation.dt:.4g} s ({simulation.backend})")
-    for line in summary_lines(summary):
-        print(f"  {line}")
+    if simulation.stepper.writes_output:  # one report from a run on several MPI ranks
+        print(f"wrote {output}: {simulation.step_count} steps of dt = {simulation.dt:.4g} s ({simulation.backend})")
+        for line in summary_lines(summary):
+            print(f"  {line}")
     return 0
 
 

@@ -24,8 +24,9 @@ class RunSection:
                         minimum=0, exclusive_minimum=True, keyword="auto")
     gravity: float = number("auto", doc="gravitational acceleration (down), m s-2, or 'auto': 9.81, or 0 in a cell "
                                         "periodic in z, which has no floor", minimum=0, keyword="auto")
-    backend: str = choice(("auto", "numba", "numpy"), "auto",
-                          doc="step loop: numba (compiled), numpy (reference), auto (numba if installed)")
+    backend: str = choice(("auto", "numba", "numpy", "lammps"), "auto",
+                          doc="step loop: numba (compiled), numpy (reference), auto (numba if installed), lammps "
+                              "(LAMMPS' GRANULAR package: granflow.lammps)")
     max_overlap: float = number(0.05, doc="largest allowed overlap as a share of the contact's smaller grain radius",
                                 minimum=0, maximum=1, exclusive_minimum=True)
     skin: float = number(0.1, doc="neighbour-list skin as a share of the smallest grain radius",

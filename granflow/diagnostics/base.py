@@ -39,6 +39,10 @@ class Diagnostic:
     needs_base: ClassVar[bool] = False
     """Whether it observes the base (its work, its episodes, its area): a config whose cell has
     no base may not name it."""
+    needs_episode_details: ClassVar[bool] = False
+    """Whether it reads more of a grain–base contact episode than its grain (its times,
+    velocities, work): ``run.backend: lammps``, which logs only which grain an episode was, may
+    not run it."""
 
     @classmethod
     def summary_columns(cls):

@@ -99,6 +99,7 @@ class CollisionTyping(Diagnostic):
 
     name = "collision_typing"
     needs_base = True
+    needs_episode_details = True
     extended_episodes: int = number(EXTENDED_MIN_EPISODES, doc="episodes that make an interaction extended type II",
                                     integer=True, minimum=2)
     extended_contact_factor: float = number(EXTENDED_CONTACT_TIME_FACTOR, minimum=1,

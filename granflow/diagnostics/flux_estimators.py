@@ -86,6 +86,7 @@ class FluxEstimators(Diagnostic):
 
     name = "flux_estimators"
     needs_base = True
+    needs_episode_details = True
     disturbance: float = number(0.02, minimum=0, exclusive_minimum=True,
                                 doc="velocity mismatch (m/s) that marks a flight as disturbed (as collision_typing)")
     _area: float = attrs.field(default=0.0, init=False)

@@ -47,6 +47,7 @@ def output_layout(simulation):
             "time_step": simulation.dt,
             "backend": simulation.backend,
             "threads": int(getattr(simulation.stepper, "threads", 1)),  # the compiled kernel's (numpy: one)
+            **getattr(simulation.stepper, "file_attributes", {}),  # a backend's own (lammps: its commands)
             **calibrated,
         },
     }

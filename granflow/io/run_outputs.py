@@ -59,6 +59,28 @@ class RunOutputs:
             viewer.close()
 
 
+class NoOutputs:
+    """The Writer contract writing nothing: the outputs of a run's MPI ranks other than the
+    first (``run.backend: lammps`` on several ranks, each running the same Simulation)."""
+
+    frames = 0
+
+    def open(self, path, layout):
+        pass
+
+    def reopen(self, path, frames, run_id, layout):
+        pass
+
+    def write_frame(self, frame):
+        pass
+
+    def write_summary(self, variables):
+        pass
+
+    def close(self):
+        pass
+
+
 def _viewer_writer(registry, name, key):
     """A new frames-only writer ``name``; ConfigError at ``key`` if it is not one."""
     try:

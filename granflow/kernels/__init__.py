@@ -6,11 +6,15 @@ from granflow.errors import ConfigError
 
 def make_stepper(simulation):
     """(backend name, stepper) for ``run.backend``: ``numpy``; ``numba``; ``auto`` (numba when
-    installed). A contact law or sub-model numba cannot compile draws one warning naming the
+    installed); ``lammps`` (``granflow.lammps``). A contact law or sub-model numba cannot compile draws one warning naming the
     run's laws and sub-models, and the run falls back to numpy."""
     from granflow.kernels.numpy_stepper import NumpyStepper
 
     wanted, threads = simulation.config.run.backend, simulation.config.run.threads
+    if wanted == "lammps":
+        from granflow.lammps.stepper import LammpsStepper
+
+        return "lammps", LammpsStepper(simulation)
     from granflow.kernels.numba_backend import numba_available
 
     if wanted == "numpy" or not numba_available():

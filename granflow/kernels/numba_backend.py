@@ -108,6 +108,9 @@ class NumbaStepper:
     of ``granflow.kernels.records``, and hands the kernel flat (3N) views of the state's (N, 3)
     arrays."""
 
+    measures_dissipation = True
+    writes_output = True
+
     def __init__(self, simulation, kernels, threads=1):
         s = simulation
         self.simulation = s

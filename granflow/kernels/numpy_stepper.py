@@ -29,8 +29,13 @@ class NumpyStepper:
     """Advances a Simulation one integrator step at a time with ``ContactForces`` (the reference).
 
     Exposes what the frames need: ``elastic_energy`` (J), ``base_position`` (m), ``base_velocity``
-    (m/s) of the last force evaluation, and ``neighbour_builds``.
+    (m/s) of the last force evaluation, and ``neighbour_builds``; ``measures_dissipation``: the
+    energy its contacts dissipate is measured (not inferred from the balance); ``writes_output``:
+    this process writes the run's outputs (all but the first MPI rank of a LAMMPS run do not).
     """
+
+    measures_dissipation = True
+    writes_output = True
 
     def __init__(self, simulation):
         self.simulation = simulation
