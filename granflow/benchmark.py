@@ -69,16 +69,21 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
     granflow bench --backends lammps``), and the bed runs without diagnostics or checkpoints."""
     rows = []
     own = ["output.checkpoint_interval=null", "diagnostics=[]"] if backend == "lammps" else []
+    if backend == "lammps":  # every rank takes the steps rank 0 chose from its timings
+        from granflow.lammps.library import as_rank_zero as agreed
+    else:
+        def agreed(value):
+            return value
     for grains in sizes:
         beds = [bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}", f"run.replicas={replicas}",
                                                      f"run.threads={count}", *own], radius_ratio) for count in threads]
         for bed in beds:
             step_cost(bed, 20, 1)  # the first steps pay one-off costs (imports, compiling, the first pair build)
         settle = step_cost(beds[-1], 20, 1, started=True)
-        settling = min(round(0.05 / beds[-1].dt), int(10 * budget / settle))
+        settling = agreed(min(round(0.05 / beds[-1].dt), int(10 * budget / settle)))
         for bed in beds:  # the same steps: the beds stay the same, whatever their threads
             bed.advance(settling)
-        steps = max(10, int(budget / repeats / step_cost(beds[-1], 20, 1, started=True)))
+        steps = agreed(max(10, int(budget / repeats / step_cost(beds[-1], 20, 1, started=True))))
         costs = {count: [] for count in threads}
         for _ in range(repeats):  # alternating: a slower spell of the machine hits every thread count
             for count, bed in zip(threads, beds):

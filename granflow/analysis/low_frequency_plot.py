@@ -23,6 +23,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from granflow.analysis.plots import (groups_of, output_path, read_summary, replica_mean,  # noqa: E402
@@ -187,6 +188,9 @@ def plot_protocol(summary, path, estimator="gross_heat_flux", reference=REFERENC
         axis.axhspan(*PAPER_LOSS, xmax=0.12, color="tab:red", alpha=0.12, lw=0)
         axis.axhline(1.0, color="black", lw=0.6)
         axis.set(xscale="log", xlabel="base frequency f (Hz)", title=label)
+        shown = sorted({float(f) for _, frequencies, _, _ in entries for f in frequencies})
+        axis.set_xticks(shown, [f"{f:g}" for f in shown], fontsize=7)  # the sweep's frequencies, not log decades
+        axis.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         axis.grid(alpha=0.3, which="both")
     for axis in axes[:, 0]:
         axis.set(ylabel=f"{estimator}(f) / ({reference:g} Hz)")

@@ -36,11 +36,14 @@ CYCLE_WINDOWS = {
 
 COLLISION_WINDOWS = {
     # label: (start in base periods, grain-base interactions per replica)
-    "no settling, 10^3 collisions": (0.0, 1000),
-    "settled 25 T, 10^3 collisions": (25.0, 1000),
-    "settled 25 T, 10^4 collisions": (25.0, 10000),
+    "no settling, 500 collisions": (0.0, 500),
+    "settled 25 T, 200 collisions": (25.0, 200),
+    "settled 25 T, 500 collisions": (25.0, 500),
 }
-"""The protocols cut by a number of grain–base interactions (10⁶, the paper's, is out of reach)."""
+"""The protocols cut by a number of grain–base interactions. 10⁶, the paper's, is out of reach;
+these fit the 100 Hz point the figures divide by (a 40-grain bed has about 280 interactions a
+second at 100 Hz, about 770 in the sweep's 276 periods), and are the paper's kind of window: a
+fixed count is fewer periods at low frequency (500 are 18 T at 15 Hz, 180 T at 100 Hz)."""
 
 SERIES = {"gross_heat_flux": "heat_flux", "net_heat_flux": "net_heat_flux_per_interval"}
 """Estimator: the run file's per-interval series of it (``_per_replica`` with replicas)."""

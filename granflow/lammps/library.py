@@ -49,6 +49,14 @@ def world_rank():
     return _world()[1]
 
 
+def as_rank_zero(value):
+    """``value`` as MPI rank 0 has it, on every rank (``value`` itself when the process runs
+    alone): a choice made from a timing, which differs between ranks, then taken by all of them
+    (LAMMPS' ranks must make the same calls)."""
+    world, _ = _world()
+    return world.bcast(value, root=0) if world is not None else value
+
+
 def _world():
     """(mpi4py's COMM_WORLD, this rank) when the process is one of several MPI ranks, else
     (None, 0)."""

@@ -41,17 +41,17 @@ def test_windows_of_whole_intervals_are_the_mean_flux_inside_them(tmp_path):
     assert windows["no settling, 25 T"] == pytest.approx((49.5 + 500.0, 500.0))
     assert windows["no settling, 25.5 T"][0] == pytest.approx(50.5 + 500.0)
     assert windows["settled 25 T, 250 T (reference)"][0] == pytest.approx((100 + 1099) / 2 + 500.0)
-    # 1000 interactions at 50 per period: 20 T = 80 intervals, from 0 and from 25 T
-    assert windows["no settling, 10^3 collisions"][0] == pytest.approx(39.5 + 500.0)
-    assert windows["settled 25 T, 10^3 collisions"][0] == pytest.approx((100 + 179) / 2 + 500.0)
-    assert windows["settled 25 T, 10^4 collisions"][0] == pytest.approx((100 + 899) / 2 + 500.0)
+    # 500 interactions at 50 per period: 10 T = 40 intervals, from 0 and from 25 T; 200: 16 intervals
+    assert windows["no settling, 500 collisions"][0] == pytest.approx(19.5 + 500.0)
+    assert windows["settled 25 T, 200 collisions"][0] == pytest.approx((100 + 115) / 2 + 500.0)
+    assert windows["settled 25 T, 500 collisions"][0] == pytest.approx((100 + 139) / 2 + 500.0)
 
 
 def test_windows_that_cannot_be_cut_are_left_out(tmp_path):
-    """Intervals of one period cannot end at 25.5 T; 10^4 interactions need 200 T at 50 per period,
-    more than the 30 T measured."""
+    """Intervals of one period cannot end at 25.5 T; 500 interactions from 25 T need 10 T more at
+    50 per period, past the 30 T measured."""
     windows = run_windows(protocol_run(tmp_path / "run.nc", per_period=1, periods=30))
-    assert set(windows) == {"no settling, 25 T", "no settling, 10^3 collisions"}
+    assert set(windows) == {"no settling, 25 T", "no settling, 500 collisions", "settled 25 T, 200 collisions"}
 
 
 def test_bad_inputs_are_named(tmp_path):

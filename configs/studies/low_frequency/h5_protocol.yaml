@@ -12,8 +12,8 @@
 #   [25 T, 275.5 T)    settled, not whole cycles
 # The start phase phi (driver.phase: z_b = -a (sin(omega t + phi) - 1)): 0, pi/2, pi, 3 pi/2 at the
 # printed radius, 0 and pi at r = 1.15 mm. "10^6 grain-base collisions" is out of reach (at 100 Hz
-# a 40-grain bed has about 280 per second: an hour of simulated time); windows of 10^3 and 10^4
-# collisions are cut instead.
+# a 40-grain bed has about 280 per second: an hour of simulated time); windows of 200 and 500
+# collisions per replica are cut instead (what the 276 periods at 100 Hz hold).
 #   granflow sweep configs/studies/low_frequency/h5_protocol.yaml -o studies/low_frequency/h5_protocol
 # SI units. The model as printed otherwise; 4 replicas; output.interval = T 2^n <= 4 ms.
 # Estimated cost, from measured us/step: about 20 min on 2 free cores (docs/studies/low_frequency.md).

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Large beds, granflow against LAMMPS on the same bed (issue 17): particle-steps per second of
+# granflow's compiled kernel on 1 and on all threads, and of LAMMPS (run.backend: lammps, the same
+# config translated) on 1 and on all MPI ranks, each from the same inserted and briefly settled bed
+# (`granflow bench`: the config's bed widened to N grains at the paper's loading, settled for
+# 0.05 s or what ten 2-second budgets allow, then timed in blocks of fixed steps; LAMMPS' time is
+# that inside its runs), REPS alternating repetitions, medians; and the peak memory of each process
+# (its resident set, MB, and per grain).
+# usage: benchmarks/compare_lammps_large.sh [SIZES]      (default 1e4,1e5; e.g. 1e4,1e5,1e6)
+#        REPS=3 repetitions; CONFIG=configs/sheikh2015_friction.yaml; WORKERS=$(nproc) threads and ranks.
+#        Needs the lammps extra (pip install -e ".[lammps]": lammps[mpi], mpi4py) and mpirun on PATH
+#        or beside the Python interpreter.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+SIZES=${1:-1e4,1e5}
+REPS=${REPS:-3}
+CONFIG=${CONFIG:-$here/configs/sheikh2015_friction.yaml}
+WORKERS=${WORKERS:-$(nproc)}
+python=$(command -v python3)
+mpirun=$(dirname "$python")/mpirun
+[[ -x "$mpirun" ]] || mpirun=$(command -v mpirun) || { echo "compare_lammps_large.sh: no mpirun" >&2; exit 2; }
+[[ -f "$CONFIG" ]] || { echo "compare_lammps_large.sh: $CONFIG not found" >&2; exit 2; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+# one `granflow bench` call; appends "code grains workers us/step particle-steps/s peak-MB" rows
+bench() {
+  local code=$1; shift
+  /usr/bin/time -f "%M" -o "$tmp/rss" "$@" --config "$CONFIG" --sizes "$size" --repeats 5 > "$tmp/out"
+  awk -v code="$code" -v rss="$(tail -1 "$tmp/rss")" '/^(numba|lammps) +[0-9]/ {print code, $2, $4, $5, $7, rss / 1024}' \
+    "$tmp/out" | tee -a "$tmp/rows"
+}
+for ((i = 1; i <= REPS; i++)); do
+  for size in ${SIZES//,/ }; do
+    bench granflow "$python" -m granflow.cli bench --backends numba --threads "1,$WORKERS"
+    bench lammps "$python" -m granflow.cli bench --backends lammps
+    bench lammps "$mpirun" -n "$WORKERS" "$python" -m granflow.cli bench --backends lammps
+  done
+done
+echo
+echo "code      grains workers  median us/step  median particle-steps/s  peak MB  kB/grain"
+sort -k1,1 -k2,2g -k3,3n "$tmp/rows" | awk '
+  { key = $1 " " $2 " " $3; n[key]++; us[key, n[key]] = $4; ps[key, n[key]] = $5; mb[key] = ($6 > mb[key] ? $6 : mb[key])
+    if (!(key in seen)) { seen[key] = 1; order[++keys] = key } }
+  function median(a, key, count,    i, j, t, v) {
+    for (i = 1; i <= count; i++) v[i] = a[key, i]
+    for (i = 1; i <= count; i++) for (j = i + 1; j <= count; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
+    return count % 2 ? v[(count + 1) / 2] : (v[count / 2] + v[count / 2 + 1]) / 2 }
+  END { for (k = 1; k <= keys; k++) { key = order[k]; split(key, f, " ")
+          printf "%-9s %7d %7d  %14.1f  %23.3e  %7.0f  %8.2f\n", f[1], f[2], f[3], median(us, key, n[key]),
+                 median(ps, key, n[key]), mb[key], mb[key] * 1024 / f[2] } }' | tee "$tmp/table"
+echo
+echo "granflow / LAMMPS, particle-steps per second at equal workers:"
+awk '{ rate[$1, $2, $3] = $5; sizes[$2] = 1; workers[$3] = 1 }
+     END { for (s in sizes) for (w in workers) if (((("granflow", s, w)) in rate) && ((("lammps", s, w)) in rate))
+             printf "  %7d grains, %d worker(s): %.2f\n", s, w, rate["granflow", s, w] / rate["lammps", s, w] }' "$tmp/table" | sort -k1,1n -k3,3n
