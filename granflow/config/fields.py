@@ -135,6 +135,22 @@ def choice(options, default=attrs.NOTHING, *, doc):
     return attrs.field(default=default, metadata={"parse": parse, "doc": doc})
 
 
+def choices(options, default=attrs.NOTHING, *, doc):
+    """A list field of distinct strings, each one of ``options`` (a tuple in the config)."""
+
+    def parse(value, path):
+        if not isinstance(value, (list, tuple)) or not value:
+            raise ConfigError(path, f"must be a non-empty list of {', '.join(map(repr, options))}, got {_describe(value)}")
+        for k, item in enumerate(value):
+            if item not in options:
+                raise ConfigError(f"{path}.{k}", f"must be one of {', '.join(map(repr, options))}, got {item!r}")
+            if item in value[:k]:
+                raise ConfigError(f"{path}.{k}", f"{item!r} is listed twice")
+        return tuple(value)
+
+    return attrs.field(default=default, metadata={"parse": parse, "doc": doc})
+
+
 def boolean(default=attrs.NOTHING, *, doc):
     """A true/false field (YAML booleans only: 0, 1 and strings are rejected)."""
 

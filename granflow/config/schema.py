@@ -2,7 +2,8 @@
 import attrs
 
 from granflow.config.contacts import PairContact, pair_models_from_dict
-from granflow.config.fields import choice, component, component_list, join, number, section, section_list, structure, text
+from granflow.config.fields import (choice, choices, component, component_list, join, number, section, section_list,
+                                    structure, text)
 from granflow.config.species import GrainsSection, grains_from_dict
 from granflow.errors import ConfigError
 
@@ -47,6 +48,10 @@ class ExtraOutput:
     path: str = text(doc="the output file (its extension is added if missing)")
 
 
+GRAIN_FIELDS = ("position", "velocity", "angular_velocity")
+"""The per-grain frame fields a run may write (``output.fields``)."""
+
+
 @attrs.frozen
 class OutputSection:
     """``output``: where and how often frames are written."""
@@ -58,6 +63,13 @@ class OutputSection:
     checkpoint_interval: float = number(None, doc="simulated time between checkpoints, s (none: no checkpoints)",
                                         minimum=0, exclusive_minimum=True, optional=True)
     extra: tuple = section_list(ExtraOutput, doc="viewer outputs written beside the netCDF file, every frame")
+    fields: tuple = choices(GRAIN_FIELDS, GRAIN_FIELDS,
+                            doc="the per-grain fields each frame writes, of those the run has (angular_velocity "
+                                "when the grains rotate; a periodic cell's image counts go with position)")
+    compression: int = number(0, doc="0: a netCDF-3 file (64-bit offset) whose every frame up to the last flush "
+                                     "reads after a kill; 1-9: netCDF-4 (HDF5) with zlib at that level and the "
+                                     "per-grain fields chunked a frame at a time, for large beds", integer=True,
+                              minimum=0, maximum=9)
 
 
 @attrs.frozen

@@ -1,8 +1,13 @@
 """The netCDF writer: CF-described variables, an unlimited ``time`` dimension, a sync per frame.
 
-The file is netCDF-3 (64-bit offset): records are appended and the record count in the header
-is rewritten on every sync, so a process killed between frames leaves a file that opens with
-every frame up to the last flush (a netCDF-4/HDF5 file can be left unreadable).
+The file is netCDF-3 (64-bit offset) by default: records are appended and the record count in
+the header is rewritten on every sync, so a process killed between frames leaves a file that
+opens with every frame up to the last flush. A large bed may choose the per-grain fields each
+frame writes (``output.fields``) and ``output.compression`` > 0: a netCDF-4 (HDF5) file whose
+per-grain fields are zlib-compressed (with the byte shuffle) in chunks of one frame, which xarray
+and netCDF4 read a frame at a time. HDF5 gives up the kill-safety: a process killed during a
+flush can leave the file unreadable, so a long compressed run should keep checkpoints (a resume
+rewrites the frames after its checkpoint).
 """
 import os
 
@@ -77,8 +82,9 @@ class NetcdfWriter(Writer):
     @staticmethod
     def _create(path, layout):
         """The new run file ``path`` with its dimensions, variables and attributes, synced."""
+        compression = layout["compression"]
         try:
-            ds = netCDF4.Dataset(path, "w", format="NETCDF3_64BIT_OFFSET")
+            ds = netCDF4.Dataset(path, "w", format="NETCDF4" if compression else "NETCDF3_64BIT_OFFSET")
         except OSError as exc:
             raise InputError(f"{path}: cannot write the output ({exc.strerror or exc})") from None
         ds.createDimension("time", None)
@@ -88,17 +94,26 @@ class NetcdfWriter(Writer):
         if replicas > 1:
             ds.createDimension("replica", replicas)
             _define(ds, "grain_replica", ("grain",), "1", "replica of each grain", "i4")[:] = layout["grain_replica"]
+        fields = set(layout["fields"])
+        if "position" in fields:
+            fields |= set(PERIODIC_VARIABLES)  # the image counts unwrap the positions
+        storage = {"zlib": True, "complevel": compression, "shuffle": True,
+                   "chunksizes": (1, layout["grains"], 3)} if compression else {}
         for name, (dims, units, long_name) in FRAME_VARIABLES.items():
-            _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name)
+            if name in fields or "grain" not in dims:
+                _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name,
+                        **(storage if "grain" in dims else {}))
         if layout.get("inertia") is not None:
             for name, (dims, units, long_name) in ROTATION_VARIABLES.items():
-                _define(ds, name, dims, units, long_name)
+                if name in fields:
+                    _define(ds, name, dims, units, long_name, **storage)
             _define(ds, "grain_moment_of_inertia", ("grain",), "kg m2", "grain moment of inertia")[:] = \
                 layout["inertia"]
-        for wanted, variables, kind in ((layout.get("periodic"), PERIODIC_VARIABLES, "i4"),
+        for wanted, variables, kind in ((layout.get("periodic") and "position" in fields, PERIODIC_VARIABLES, "i4"),
                                         (layout.get("moving_lid"), LID_VARIABLES, "f8")):
             for name, (dims, units, long_name) in (variables.items() if wanted else ()):
-                _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name, kind)
+                _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name, kind,
+                        **(storage if "grain" in dims else {}))
         ds["time"].setncatts(TIME_ATTRIBUTES)
         _define(ds, "xyz", ("xyz",), "1", "Cartesian component (0: x, 1: y, 2: z up)", "i4")[:] = [0, 1, 2]
         _define(ds, "grain_radius", ("grain",), "m", "grain radius")[:] = layout["radius"]
@@ -138,9 +153,9 @@ class NetcdfWriter(Writer):
 
     def write_frame(self, frame):
         ds, k = self.dataset, self.frames
-        optional = (*ROTATION_VARIABLES, *PERIODIC_VARIABLES, *LID_VARIABLES)
+        every = (*FRAME_VARIABLES, *ROTATION_VARIABLES, *PERIODIC_VARIABLES, *LID_VARIABLES)
         with LOCK:
-            for name in (*FRAME_VARIABLES, *(name for name in optional if name in ds.variables)):
+            for name in (name for name in every if name in ds.variables):  # those the file was made with
                 target = ds[name]
                 target[k] = np.reshape(frame[name], target.shape[1:])  # one replica: (1,) -> scalar
             ds.sync()
@@ -232,8 +247,9 @@ def _netcdf_type(value):
     return "i4" if np.issubdtype(value.dtype, np.integer) else "f8"
 
 
-def _define(ds, name, dims, units, long_name, dtype="f8"):
-    variable = ds.createVariable(name, dtype, dims)
+def _define(ds, name, dims, units, long_name, dtype="f8", **storage):
+    """A new variable of ``ds``; ``storage``: netCDF-4's compression and chunking arguments."""
+    variable = ds.createVariable(name, dtype, dims, **storage)
     if units:
         variable.units = units
     variable.long_name = long_name

@@ -116,12 +116,12 @@ def test_the_base_leads_by_less_than_half_a_step(load_paper):
     assert abs(t.base_lead) <= 0.5 * s.dt and t.base_lead == pytest.approx(lead, abs=1e-18)
 
 
-def run_file(tmp_path, name, launcher=()):
-    """``granflow run`` of the paper's bed on LAMMPS for 20 ms after 10 ms, through ``launcher``."""
+def run_file(tmp_path, name, launcher=(), overrides=("run.duration=0.02", "run.settle=0.01")):
+    """``granflow run`` of the paper's bed on LAMMPS (by default for 20 ms after 10 ms), through
+    ``launcher``."""
     path = tmp_path / f"{name}.nc"
     command = [*launcher, sys.executable, "-m", "granflow.cli", "run", str(CONFIGS / "sheikh2015.yaml"), "-o", str(path),
-               "--set", "run.backend=lammps", "--set", "run.duration=0.02", "--set", "run.settle=0.01",
-               *(item for override in LAMMPS_RUN for item in ("--set", override))]
+               "--set", "run.backend=lammps", *(item for override in (*LAMMPS_RUN, *overrides) for item in ("--set", override))]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     return path, done.stdout
@@ -141,15 +141,21 @@ def test_a_run_on_lammps_writes_granflows_run_file(tmp_path):
         assert "number_density" in ds or any("profile" in name for name in ds.data_vars)
 
 
+def mpirun():
+    """The mpirun of this environment (the mpich wheel's, beside the interpreter) or of PATH; the
+    test is skipped without it or mpi4py."""
+    beside = Path(sys.executable).parent / "mpirun"
+    found = str(beside) if beside.exists() else shutil.which("mpirun")
+    if found is None or importlib.util.find_spec("mpi4py") is None:
+        pytest.skip("no mpirun or mpi4py")
+    return found
+
+
 def test_two_mpi_ranks_run_the_bed_as_one(tmp_path):
     import xarray as xr
 
-    beside = Path(sys.executable).parent / "mpirun"  # the mpich wheel's, in this environment
-    mpirun = str(beside) if beside.exists() else shutil.which("mpirun")
-    if mpirun is None or importlib.util.find_spec("mpi4py") is None:
-        pytest.skip("no mpirun or mpi4py")
     one, _ = run_file(tmp_path, "one")
-    two, report = run_file(tmp_path, "two", (mpirun, "-n", "2"))
+    two, report = run_file(tmp_path, "two", (mpirun(), "-n", "2"))
     assert report.count("wrote ") == 1  # rank 0 reports and writes
     with xr.open_dataset(one) as a, xr.open_dataset(two) as b:
         assert b.attrs["lammps_ranks"] == 2
@@ -175,3 +181,14 @@ def test_what_lammps_cannot_run_is_one_line(capsys, tmp_path, override, start):
     line = cli_error(capsys, *argv, *(item for item in overrides for item in ("--set", item)))
     assert line.startswith(f"granflow: error: {start}"), line
     assert not (tmp_path / "bad.nc").exists()
+
+
+def test_two_mpi_ranks_run_a_bed_of_ten_thousand_grains(tmp_path):
+    import xarray as xr
+
+    path, report = run_file(tmp_path, "large", (mpirun(), "-n", "2"), (
+        "grains.count=10000", "cell.radius=0.142", "run.settle=0", "output.interval=1.0e-4", "run.duration=2.0e-4"))
+    assert report.count("wrote ") == 1
+    with xr.open_dataset(path) as ds:
+        assert ds.attrs["lammps_ranks"] == 2 and ds.sizes["grain"] == 10000 and ds.sizes["time"] == 3
+        assert np.isfinite(ds["position"].values).all() and (ds["position"][-1, :, 2] > 0.0).all()

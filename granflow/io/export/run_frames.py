@@ -132,6 +132,9 @@ class RunFrames:
     def _check_layout(self):
         """InputError unless the file has the variables of a run's frames and all its records."""
         missing = [name for name in (*FRAME_FIELDS, *GRAIN_FIELDS) if name not in self.dataset.variables]
+        if missing and "run_id" in self.dataset.ncattrs() and missing[0] in ("position", "velocity"):
+            raise InputError(f"{self.path}: no variable {missing[0]} (the run left it out: output.fields); the "
+                             "viewers need position and velocity")
         if missing:
             raise InputError(f"{self.path}: no variable {missing[0]} (not the output of a granflow run)")
         if self.dataset.file_format.startswith("NETCDF3") and not _maps_completely(self.path):
