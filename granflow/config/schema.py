@@ -217,6 +217,10 @@ def _check_consistency(config):
     if every is not None and every < config.output.interval:
         raise ConfigError("output.checkpoint_interval", f"{every:g} s is shorter than output.interval = "
                                                         f"{config.output.interval:g} s (checkpoints follow frames)")
+    if config.run.backend == "lammps":  # what LAMMPS cannot run is refused before anything runs
+        from granflow.lammps.translate import check_translatable
+
+        check_translatable(config)
     if config.run.dt == "auto":
         for pair, models in config.pair_models.items():
             for key, contact in [(None, models.default), *models.overrides.items()]:

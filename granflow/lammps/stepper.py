@@ -10,7 +10,7 @@ so both codes start from the same grains), run loop, frames, diagnostics and sum
   (``Translation.reduction_commands``), exact as granflow's own;
 - the grain–base contact episodes that ended, as the grains they belong to (their count per grain,
   kept per step inside LAMMPS): what the heat flux counts; diagnostics that need each episode's
-  velocities refuse the backend (``check_translatable``);
+  velocities refuse the backend (``granflow.lammps.translate.check_translatable``);
 - the elastic energy, the largest overlap (the guard, checked at the end of each ``run`` rather
   than each step) from granflow's own force evaluation at the state read back; granflow's
   evaluation has no tangential springs, so a frictional bed's tangential elastic energy (a
@@ -30,7 +30,7 @@ import time
 import numpy as np
 
 from granflow.lammps.library import open_lammps
-from granflow.lammps.translate import Translation, check_translatable
+from granflow.lammps.translate import Translation
 
 IMAGE_BITS, IMAGE_MASK, IMAGE_MAX = 10, 1023, 512
 """LAMMPS' packing of a 32-bit image flag (``imageint`` of the default ``smallbig`` build)."""
@@ -54,13 +54,12 @@ class LammpsEpisodeLog:
 
 class LammpsStepper:
     """Advances a Simulation on LAMMPS; the contract of ``NumpyStepper`` without checkpoints
-    (``check_translatable`` refuses them)."""
+    (``granflow.lammps.translate.check_translatable`` refuses them)."""
 
     measures_dissipation = False
 
     def __init__(self, simulation):
-        check_translatable(simulation.config)
-        s = self.simulation = simulation
+        s = self.simulation = simulation  # its config passed check_translatable (granflow.config.schema)
         self.translation = Translation(s)
         self.lammps, self.rank = open_lammps()
         self.commands = []

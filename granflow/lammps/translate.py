@@ -1,7 +1,8 @@
 """A granflow run as LAMMPS commands (GRANULAR package), for ``run.backend: lammps``.
 
-``check_translatable(config)`` refuses, with one ConfigError naming the key, what LAMMPS cannot
-express as granflow means it; ``Translation(simulation)`` holds the commands of a run that it
+``check_translatable(config)`` (part of the config's checks when the backend is lammps, so
+``granflow validate`` runs it too) refuses, with one ConfigError naming the key, what LAMMPS
+cannot express as granflow means it; ``Translation(simulation)`` holds the commands of a run that it
 can: the box and the walls (``cell_commands``), the grains' contact models and integration
 (``model_commands``), and the per-step reductions the run reads back (``reduction_commands``).
 
@@ -62,16 +63,17 @@ def check_translatable(config):
                                        f"builds {' and '.join(CELLS)} cells)")
     if config.output.checkpoint_interval is not None:
         raise ConfigError("output.checkpoint_interval", "run.backend lammps does not checkpoint (LAMMPS keeps the "
-                                                        "contact histories): set it to null")
+                                                        "contact histories): set it to null (--set "
+                                                        "output.checkpoint_interval=null)")
     for k, diagnostic in enumerate(config.diagnostics):
         if diagnostic.needs_episode_details:
             raise ConfigError(f"diagnostics.{k}", f"{diagnostic.name} needs each grain-base contact episode's "
-                                                  "velocities and work, which run.backend lammps does not log")
-    for pair in config.pair_types:
+                                                  "velocities and work, which run.backend lammps does not log "
+                                                  "(leave it out of diagnostics)")
+    for pair in config.pair_types:  # each model translated once: what it cannot say is refused
         for entry in config.pair_models[pair].table:
-            if entry.contact.law.name not in NORMAL_LAWS:
-                raise ConfigError(f"{entry.path}.type", f"law {entry.contact.law.name!r} has no LAMMPS counterpart "
-                                                        f"(run.backend lammps translates {', '.join(NORMAL_LAWS)})")
+            contact_words(entry.contact, entry.effective_radius, entry.effective_radius, entry.effective_mass,
+                          entry.path)
 
 
 def _number(value):
@@ -84,6 +86,9 @@ def contact_words(contact, lammps_radius, granflow_radius, mass, path):
     LAMMPS' effective radius ``lammps_radius`` (m), granflow's ``granflow_radius`` (m) and
     effective mass ``mass`` (kg); ``path`` its config key, for errors."""
     law = contact.law
+    if law.name not in NORMAL_LAWS:
+        raise ConfigError(f"{path}.type", f"law {law.name!r} has no LAMMPS counterpart (run.backend lammps "
+                                          f"translates {', '.join(NORMAL_LAWS)})")
     if law.name == "linear":
         words, damping = ["hooke", _number(law.stiffness), _number(law.damping), "damping", "velocity"], law.damping
     else:
