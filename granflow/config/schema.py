@@ -70,6 +70,10 @@ class OutputSection:
                                      "reads after a kill; 1-9: netCDF-4 (HDF5) with zlib at that level and the "
                                      "per-grain fields chunked a frame at a time, for large beds", integer=True,
                               minimum=0, maximum=9)
+    grain_every: int = number(1, doc="write the per-grain fields on every this many frames (the frame's scalars, "
+                                     "the heat flux's intervals, on every frame); above 1 it needs "
+                                     "output.compression (netCDF-4 leaves the frames between unwritten)",
+                              integer=True, minimum=1)
 
 
 @attrs.frozen
@@ -213,6 +217,9 @@ def _check_consistency(config):
         if diagnostic.needs_base and "grain_base" not in config.pair_types:
             raise ConfigError(join("diagnostics", str(k)), f"{diagnostic.name} observes the base; the cell has none")
     _check_fits(config.output.interval, "output.interval", config.run.duration, "run.duration")
+    if config.output.grain_every > 1 and config.output.compression == 0:
+        raise ConfigError("output.grain_every", f"{config.output.grain_every} needs output.compression 1-9: a netCDF-3 "
+                                                "file stores every frame's per-grain fields whole")
     every = config.output.checkpoint_interval
     if every is not None and every < config.output.interval:
         raise ConfigError("output.checkpoint_interval", f"{every:g} s is shorter than output.interval = "

@@ -16,8 +16,9 @@ def output_layout(simulation):
     writers take it from ``granflow.io.export.run_frames``),
     ``replicas`` (count) and ``grain_replica`` (each grain's replica), ``periodic`` (whether the
     cell has periodic axes: frames then carry image counts) and ``moving_lid`` (whether a lid
-    moves with the base: frames then carry its work), ``fields`` and ``compression`` (the
-    config's ``output``: the per-grain fields a frame writes, the record's zlib level),
+    moves with the base: frames then carry its work), ``fields``, ``compression`` and
+    ``grain_every`` (the config's ``output``: the per-grain fields a frame writes, the record's
+    zlib level, the frames that write them),
     ``attributes`` (global:
     text, and the damping of each pair type with a calibrated species pair — per species pair, in
     the order of ``granflow.config.contacts.PairModels.table``, when the bed has several species;
@@ -40,6 +41,7 @@ def output_layout(simulation):
         "moving_lid": simulation.moving_lid,
         "fields": config.output.fields,
         "compression": config.output.compression,
+        "grain_every": config.output.grain_every,
         "attributes": {
             "title": "granflow DEM run of a vibrated granular bed",
             "Conventions": "CF-1.8",

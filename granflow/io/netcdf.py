@@ -5,7 +5,9 @@ the header is rewritten on every sync, so a process killed between frames leaves
 opens with every frame up to the last flush. A large bed may choose the per-grain fields each
 frame writes (``output.fields``) and ``output.compression`` > 0: a netCDF-4 (HDF5) file whose
 per-grain fields are zlib-compressed (with the byte shuffle) in chunks of one frame, which xarray
-and netCDF4 read a frame at a time. HDF5 gives up the kill-safety: a process killed during a
+and netCDF4 read a frame at a time, and written on every ``output.grain_every``-th frame only
+(attribute ``grain_every``; the frames between are left unwritten, read as missing values, and
+take no space). HDF5 gives up the kill-safety: a process killed during a
 flush can leave the file unreadable, so a long compressed run should keep checkpoints (a resume
 rewrites the frames after its checkpoint).
 """
@@ -97,8 +99,8 @@ class NetcdfWriter(Writer):
         fields = set(layout["fields"])
         if "position" in fields:
             fields |= set(PERIODIC_VARIABLES)  # the image counts unwrap the positions
-        storage = {"zlib": True, "complevel": compression, "shuffle": True,
-                   "chunksizes": (1, layout["grains"], 3)} if compression else {}
+        storage = {"zlib": True, "complevel": compression, "shuffle": True, "chunksizes": (1, layout["grains"], 3),
+                   "fill_value": True} if compression else {}  # an explicit _FillValue: xarray masks the frames between
         for name, (dims, units, long_name) in FRAME_VARIABLES.items():
             if name in fields or "grain" not in dims:
                 _define(ds, name, tuple(d for d in dims if d != "replica" or replicas > 1), units, long_name,
@@ -124,6 +126,7 @@ class NetcdfWriter(Writer):
             species.setncatts({"flag_values": np.arange(len(layout["species_names"]), dtype="i4"),
                                "flag_meanings": " ".join(layout["species_names"])})
         ds.setncatts(layout["attributes"])
+        ds.grain_every = np.int32(layout["grain_every"])
         ds.sync()
         return ds
 
@@ -154,8 +157,10 @@ class NetcdfWriter(Writer):
     def write_frame(self, frame):
         ds, k = self.dataset, self.frames
         every = (*FRAME_VARIABLES, *ROTATION_VARIABLES, *PERIODIC_VARIABLES, *LID_VARIABLES)
+        grains = k % grain_every(ds) == 0  # the per-grain fields' frame (netCDF-4 leaves the others unwritten)
         with LOCK:
-            for name in (name for name in every if name in ds.variables):  # those the file was made with
+            for name in (name for name in every if name in ds.variables  # those the file was made with
+                         and (grains or "grain" not in ds[name].dimensions)):
                 target = ds[name]
                 target[k] = np.reshape(frame[name], target.shape[1:])  # one replica: (1,) -> scalar
             ds.sync()
@@ -189,6 +194,12 @@ class NetcdfWriter(Writer):
         with LOCK:
             if self.dataset is not None and self.dataset.isopen():
                 self.dataset.close()
+
+
+def grain_every(ds):
+    """The frames of the run file ``ds`` that hold its per-grain fields: every this many (1 in a
+    file written before ``output.grain_every``)."""
+    return int(getattr(ds, "grain_every", 1))
 
 
 def check_output_path(path):

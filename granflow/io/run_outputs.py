@@ -29,6 +29,7 @@ class RunOutputs:
     def open(self, path, layout):
         """Create every viewer output, then the record at ``path``, for a run of ``layout`` (a
         viewer path that cannot be written leaves no record behind)."""
+        self.grain_every = layout["grain_every"]
         for viewer, target in self.viewers:
             viewer.open(target, layout)
         self.record.open(path, layout)
@@ -38,6 +39,7 @@ class RunOutputs:
         start every viewer output afresh with those frames."""
         from granflow.io.export import RunFrames, write_frames
 
+        self.grain_every = layout["grain_every"]
         self.record.reopen(path, frames, run_id)
         for viewer, target in self.viewers:
             viewer.open(target, layout)
@@ -46,8 +48,9 @@ class RunOutputs:
                     write_frames(viewer, done)
 
     def write_frame(self, frame):
+        shown = self.record.frames % self.grain_every == 0  # the viewers get the frames with the grains
         self.record.write_frame(frame)
-        for viewer, _ in self.viewers:
+        for viewer, _ in (self.viewers if shown else ()):
             viewer.write_frame(frame)
 
     def write_summary(self, variables):

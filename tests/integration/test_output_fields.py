@@ -1,8 +1,9 @@
-"""Output at scale: a run chooses the per-grain fields its frames write (``output.fields``) and may
-write a compressed, chunked netCDF-4 record (``output.compression``): the values are those of the
-default netCDF-3 file bit for bit, xarray opens it lazily, a killed compressed run resumes to the
-uninterrupted file, a viewer that needs a field the run left out says so on one line, and bad
-``output`` keys are one line naming the key."""
+"""Output at scale: a run chooses the per-grain fields its frames write (``output.fields``) and how
+often (``output.grain_every``), and may write a compressed, chunked netCDF-4 record
+(``output.compression``): the values are those of the default netCDF-3 file bit for bit, xarray
+opens it lazily, a killed compressed run resumes to the uninterrupted file, the viewers get the
+frames that hold the grains, a viewer that needs a field the run left out says so on one line,
+and bad ``output`` keys are one line naming the key."""
 import netCDF4
 import numpy as np
 import pytest
@@ -78,11 +79,31 @@ def test_a_killed_compressed_run_resumes_to_the_whole_file(tmp_path, interrupted
         assert np.array_equal(cut[name], values), name
 
 
+def test_the_grains_every_few_frames_and_the_scalars_every_frame(tmp_path, capsys):
+    import xarray as xr
+
+    plain, _ = per_grain(run(tmp_path, "plain"))
+    path = run(tmp_path, "sparse", "output.compression=1", "output.grain_every=2",
+               f"output.extra=[{{format: ovito, path: {tmp_path / 'live.xyz'}}}]")
+    with netCDF4.Dataset(path) as ds:
+        position = ds["position"][:]
+        assert len(ds["time"]) == 5 and int(ds.grain_every) == 2 and len(ds["base_work"][:].compressed()) == 5
+    assert np.array_equal(position[::2], plain["position"][::2]) and position[1::2].mask.all()
+    with xr.open_dataset(path) as ds:
+        assert np.isnan(ds["position"][1].values).all() and np.isfinite(ds["position"][2].values).all()
+    capsys.readouterr()
+    assert main(["export", str(path), "-o", str(tmp_path / "bed.xyz"), "--format", "ovito"]) == 0
+    assert "3 frames" in capsys.readouterr().out  # frames 0, 2, 4: those that hold the grains
+    live = (tmp_path / "live.xyz").read_text()
+    assert live.count("Lattice=") == 3  # the viewer output written as the run went: the same frames
+
+
 @pytest.mark.parametrize("override, start", [
     ("output.fields=[position, speed]", "output.fields.1: must be one of 'position', 'velocity', 'angular_velocity'"),
     ("output.fields=[position, position]", "output.fields.1: 'position' is listed twice"),
     ("output.fields=[]", "output.fields: must be a non-empty list"),
     ("output.compression=10", "output.compression: must be in [0, 9], got 10"),
+    ("output.grain_every=3", "output.grain_every: 3 needs output.compression 1-9"),
 ])
 def test_bad_output_keys_are_one_line(capsys, tmp_path, override, start):
     line = cli_error(capsys, "run", FRICTION, "-o", str(tmp_path / "bad.nc"), "--set", override)

@@ -20,6 +20,7 @@ import numpy as np
 
 from granflow.errors import InputError
 from granflow.io.export.scene import scene_of
+from granflow.io.netcdf import grain_every
 from granflow.io.netcdf_lock import LOCK
 from granflow.io.result_files import RUN, open_result
 
@@ -153,16 +154,20 @@ class RunFrames:
         return count
 
     def _select(self, frames):
-        """The file's frame indices the slice ``frames`` selects; InputError if its start is not
-        a frame of the file, its stop beyond the end, or it selects none."""
+        """The file's frame indices the slice ``frames`` selects, of those that hold the grains (every
+        ``grain_every``-th); InputError if its start is not a frame of the file, its stop beyond the
+        end, or it selects none."""
         frames, n = frames or slice(None), self.count
         inside = ((frames.start is None or -n <= frames.start < n)
                   and (frames.stop is None or -n <= frames.stop <= n))
-        indices = range(n)[frames]
-        if not (inside and len(indices)):
+        every = grain_every(self.dataset)
+        indices = [k for k in range(n)[frames] if k % every == 0]
+        if not (inside and indices):
+            held = f", those of the grains every {every}th" if every > 1 else ""
             raise InputError(f"{self.path}: --frames {_text(frames)} is outside the file's {n} complete frames "
-                             f"(0 to {n - 1})")
-        return indices
+                             f"(0 to {n - 1}{held})")
+        step = indices[1] - indices[0] if len(indices) > 1 else 1  # still evenly spaced
+        return range(indices[0], indices[-1] + 1, step)
 
     def _grains(self, replica):
         """(grain indices, replica count, replica of each selected grain) for ``replica``."""
