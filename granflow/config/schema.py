@@ -75,6 +75,20 @@ class OutputSection:
                                      "output.compression (netCDF-4 leaves the frames between unwritten)",
                               integer=True, minimum=1)
 
+    LARGE_BED_KEYS = ("fields", "compression", "grain_every")
+    """Keys left out of the dict at their defaults, so a config that does not set them has the dict
+    (and run identity) it had before they existed."""
+
+    def to_dict(self):
+        from granflow.config.fields import unstructure_fields
+
+        data = unstructure_fields(self)
+        fields = attrs.fields_dict(OutputSection)
+        for key in self.LARGE_BED_KEYS:
+            if getattr(self, key) == fields[key].default:
+                del data[key]
+        return data
+
 
 @attrs.frozen
 class Config:
@@ -111,7 +125,8 @@ class Config:
         """The resolved config as plain data (defaults filled; calibrated damping not included).
 
         ``grains.inertia_factor`` is left out when no grain rotates and it has its default, so
-        a frictionless config has the same dict (and run identity) as before rotation existed."""
+        a frictionless config has the same dict (and run identity) as before rotation existed;
+        so are ``output``'s large-bed keys at their defaults (``OutputSection.LARGE_BED_KEYS``)."""
         from granflow.config.fields import unstructure
 
         grains = self.grains.to_dict(with_inertia_factor=self.rotating or not self.grains.default_inertia)
