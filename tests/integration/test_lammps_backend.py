@@ -79,6 +79,23 @@ def test_an_elastic_bed_follows_granflows_trajectory(cell):
     assert lammps.stepper.neighbour_builds > 1
 
 
+def test_a_fully_periodic_elastic_gas_follows_granflows_trajectory():
+    """configs/granular_gas.yaml (no base, walls or gravity; periodic in x, y and z) with an
+    undamped linear law: LAMMPS' boundary p p p and hooke give granflow's trajectory."""
+    law = "{type: linear, stiffness: 2.0e5, damping: 0.0, reference_velocity: 1.0}"
+    runs = {}
+    for backend in ("numpy", "lammps"):
+        s = runs[backend] = Simulation(load_config(CONFIGS / "granular_gas.yaml", [
+            f"run.backend={backend}", f"contacts.grain_grain={law}", "grains.count=200", *LAMMPS_RUN[:1],
+            "diagnostics=[]"]))
+        s.start_integrator()
+        s.advance(3000)
+    for name in ("position", "velocity"):
+        a, b = getattr(runs["numpy"].state, name), getattr(runs["lammps"].state, name)
+        assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), name
+    assert runs["lammps"].stepper.neighbour_builds > 1
+
+
 def oblique_impact(backend, dt):
     """A grain meeting the static base at 0.5 m/s with 0.3 m/s along x and 0.1 along y (viscoelastic
     Hertz, linear_history friction), stepped until it has left: velocity and spin."""
