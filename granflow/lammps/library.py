@@ -30,8 +30,8 @@ def open_lammps():
     (``mpirun -n K``: through mpi4py when K > 1), and this process's rank. A ConfigError at
     ``run.backend`` if LAMMPS is not installed or lacks the GRANULAR package."""
     if not lammps_available():
-        raise ConfigError("run.backend", "lammps is not installed (pip install 'granflow[lammps]', which installs "
-                                         "lammps[mpi])")
+        raise ConfigError("run.backend", "lammps is not installed (pip install -e '.[lammps]' in the granflow "
+                                         "checkout: lammps[mpi] and mpi4py)")
     _load_mpi()
     import lammps
 
