@@ -20,6 +20,9 @@ esac
 [[ -f "$config" ]] || { echo "compare_lammps.sh: $config not found" >&2; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+# granflow's modules byte-compiled once, as an installed package has them (a shell that sets
+# PYTHONDONTWRITEBYTECODE would make every run compile about 100 modules again: 0.1-0.2 s)
+unset PYTHONDONTWRITEBYTECODE
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
 seconds() { local t0 t1; t0=$(date +%s.%N); "$@" >/dev/null 2>&1; t1=$(date +%s.%N); awk -v a="$t0" -v b="$t1" 'BEGIN {print b-a}'; }
 

@@ -1,4 +1,5 @@
-"""granflow's on-disk cache: generated kernels and calibrated dampings, keyed on source code.
+"""granflow's on-disk cache: generated kernels, calibrated dampings and impact overlaps, keyed on
+source code.
 
 Everything lives under ``$GRANFLOW_CACHE_DIR`` (default ``~/.cache/granflow``); deleting it
 costs only recompilation and recalibration. Keys include a digest of the code that produced an
@@ -6,6 +7,7 @@ entry, so an edited contact law or integrator never reuses a stale result.
 """
 import hashlib
 import inspect
+import json
 import os
 from pathlib import Path
 
@@ -28,3 +30,20 @@ def write_atomically(path, text):
     temporary = path.with_suffix(f".{os.getpid()}.tmp")
     temporary.write_text(text, encoding="utf-8")
     temporary.replace(path)
+
+
+def cached_float(kind, fields, compute):
+    """``compute()`` (a float) memoised on disk under ``kind``, keyed on ``fields`` (a dict of
+    plain data, the digest of the code that computes it among them): a later process with the
+    same key reads it back exactly instead of computing it."""
+    key = json.dumps(fields, sort_keys=True)
+    path = cache_dir(kind) / f"{hashlib.sha256(key.encode()).hexdigest()[:24]}.json"
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        if stored["key"] == key:
+            return float.fromhex(stored["value"])
+    except (OSError, ValueError, KeyError):
+        pass
+    value = float(compute())
+    write_atomically(path, json.dumps({"key": key, "value": value.hex()}))
+    return value

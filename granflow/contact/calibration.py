@@ -1,7 +1,5 @@
 """Damping calibration: the damping that gives a target restitution at one impact speed."""
 import functools
-import hashlib
-import json
 
 from granflow.contact.impact import contact_time, impact_scales, integrate_impact
 from granflow.errors import ConfigError
@@ -61,9 +59,9 @@ def _initial_damping_scale(law_cls, parameters, name, velocity, effective_mass, 
     return 0.5 * effective_mass * velocity / t_c / per_unit
 
 
-def _cache_entry(law, restitution, velocity, effective_mass, effective_radius):
-    """(path, key) of a calibration in the on-disk cache; the key names R_eff (m) only when it
-    is not None, so the keys of laws without it are those they always had."""
+def _cache_fields(law, restitution, velocity, effective_mass, effective_radius):
+    """The key of a calibration in the on-disk cache; it names R_eff (m) only when it is not
+    None, so the keys of laws without it are those they always had."""
     from granflow import cache
     from granflow.contact import impact as impact_module
     from granflow.integrate import verlet
@@ -74,8 +72,7 @@ def _cache_entry(law, restitution, velocity, effective_mass, effective_radius):
               "source": cache.source_digest(type(law), impact_module, verlet, calibrate, _initial_damping_scale)}
     if effective_radius is not None:
         fields["effective_radius"] = repr(effective_radius)
-    key = json.dumps(fields, sort_keys=True)
-    return cache.cache_dir("calibration") / f"{hashlib.sha256(key.encode()).hexdigest()[:24]}.json", key
+    return fields
 
 
 def _law_class(law):
@@ -97,13 +94,6 @@ def calibrate_cached(law, restitution, velocity, effective_mass, effective_radiu
 
     if "effective_radius" not in law.geometry_names():
         effective_radius = None  # unused by the law, and not in its key
-    path, key = _cache_entry(law, restitution, velocity, effective_mass, effective_radius)
-    try:
-        stored = json.loads(path.read_text(encoding="utf-8"))
-        if stored["key"] == key:
-            return float.fromhex(stored["damping"])
-    except (OSError, ValueError, KeyError):
-        pass
-    damping = calibrate(law, restitution, velocity, effective_mass, effective_radius=effective_radius)
-    cache.write_atomically(path, json.dumps({"key": key, "damping": float(damping).hex()}))
-    return damping
+    return cache.cached_float("calibration", _cache_fields(law, restitution, velocity, effective_mass, effective_radius),
+                              lambda: calibrate(law, restitution, velocity, effective_mass,
+                                                effective_radius=effective_radius))

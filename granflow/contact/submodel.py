@@ -114,7 +114,23 @@ def constant_dashpot(overlap, effective_radius, effective_mass, stiffness, dampi
 
 def impact_overlap(law, effective_mass, velocity, effective_radius=None):
     """The largest overlap (m) of an elastic impact of ``law`` at ``velocity`` (m/s): where its
-    elastic energy reaches ½ m_eff v² (m_eff in kg; R_eff in m for a law that declares it)."""
+    elastic energy reaches ½ m_eff v² (m_eff in kg; R_eff in m for a law that declares it).
+    Memoised on disk (``granflow.cache``, keyed on the law, its parameters, the impact and the
+    code), so that a later run does not import scipy.optimize for it (about 0.5 s of a run's
+    start)."""
+    from granflow import cache
+    from granflow.contact.base import ContactLaw
+
+    fields = {"law": f"{type(law).__module__}.{type(law).__qualname__}",
+              "parameters": [repr(value) for value in law.parameters()], "velocity": repr(velocity),
+              "effective_mass": repr(effective_mass), "effective_radius": repr(effective_radius),
+              "source": cache.source_digest(type(law), ContactLaw, _largest_overlap)}
+    return cache.cached_float("impact_overlap", fields,
+                              lambda: _largest_overlap(law, effective_mass, velocity, effective_radius))
+
+
+def _largest_overlap(law, effective_mass, velocity, effective_radius):
+    """``impact_overlap``, computed: the root of the elastic energy less ½ m_eff v²."""
     from scipy.optimize import brentq  # imported on use: granflow starts without scipy
 
     target = 0.5 * effective_mass * velocity * velocity

@@ -8,7 +8,7 @@ import pytest
 import granflow
 from granflow.cli import main
 from granflow.contact import Hertz, KuwabaraKono
-from granflow.contact.calibration import _cache_entry, calibrate_cached
+from granflow.contact.calibration import _cache_fields, calibrate_cached
 from granflow.contact.kuwabara_kono import pade_restitution
 from granflow.contact.material import HertzMaterial, KuwabaraKonoMaterial, effective_modulus
 from granflow.errors import ConfigError
@@ -94,10 +94,10 @@ def test_calibration_reproduces_restitution_and_depends_on_radius(dissipation_ti
 def test_calibration_cache_key_names_the_radius_only_for_laws_that_declare_it(tmp_path, monkeypatch):
     monkeypatch.setenv("GRANFLOW_CACHE_DIR", str(tmp_path))
     probe = KuwabaraKonoMaterial(E_STAR, 0.0)
-    (path, key), (other_path, other_key) = (_cache_entry(probe, 0.8, 0.5, M_EFF, r) for r in (R_EFF, 2 * R_EFF))
-    assert json.loads(key)["effective_radius"] == repr(R_EFF) and path != other_path and key != other_key
+    key, other_key = (_cache_fields(probe, 0.8, 0.5, M_EFF, r) for r in (R_EFF, 2 * R_EFF))
+    assert key["effective_radius"] == repr(R_EFF) and key != other_key
     paper = KuwabaraKono(PAPER_STIFFNESS, 0.0)
-    assert "effective_radius" not in json.loads(_cache_entry(paper, 0.71, 0.54, PAPER_MASS, None)[1])
+    assert "effective_radius" not in _cache_fields(paper, 0.71, 0.54, PAPER_MASS, None)
     values = [calibrate_cached(probe, 0.8, 0.5, M_EFF, r) for r in (R_EFF, 2 * R_EFF)]
     assert values[0] != values[1] and len(list((tmp_path / "calibration").iterdir())) == 2
     calibrate_cached.cache_clear()

@@ -165,3 +165,24 @@ def test_sub_models_register_through_their_hooks(capsys):
     listed = capsys.readouterr().out
     assert "tangential models:" in listed and "rolling models:" in listed
     assert "granflow.contact.rolling.SpringDashpotSlider" in listed and "mindlin_rescale" in listed
+
+
+def test_an_impacts_largest_overlap_is_read_back_from_the_disk_cache(tmp_path, monkeypatch):
+    """A later run takes the sub-models' time scales from the cache, without a root search."""
+    import scipy.optimize
+
+    from granflow.contact import submodel
+    from granflow.contact.kuwabara_kono import KuwabaraKono
+
+    monkeypatch.setenv("GRANFLOW_CACHE_DIR", str(tmp_path))
+    law = KuwabaraKono(1.47e7, 0.0)
+    computed = submodel.impact_overlap(law, 6.74e-6, 0.54)
+    assert 0.5 * 6.74e-6 * 0.54**2 == pytest.approx(0.4 * 1.47e7 * computed**2.5, rel=1e-12)
+
+    def no_search(*args, **kwargs):
+        raise AssertionError("searched again")
+
+    monkeypatch.setattr(scipy.optimize, "brentq", no_search)
+    assert submodel.impact_overlap(law, 6.74e-6, 0.54) == computed  # exactly, from disk
+    with pytest.raises(AssertionError, match="searched again"):  # another impact: another key
+        submodel.impact_overlap(law, 6.74e-6, 0.3)

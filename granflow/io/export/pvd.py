@@ -7,7 +7,6 @@ relative to the index. Entries are appended one time step at a time, and the clo
 rewritten after each, so the file is complete XML whenever a frame has been written.
 """
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
 HEADER = b'<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n  <Collection>\n'
 FOOTER = b"  </Collection>\n</VTKFile>\n"
@@ -23,6 +22,8 @@ class PvdIndex:
 
     def add(self, time, files):
         """Index ``files`` (paths, one per part, in part order) at time ``time`` (s)."""
+        from xml.sax.saxutils import quoteattr  # on use: it imports urllib (60 ms of every run's start)
+
         self._append(b"".join(
             f"    <DataSet timestep={quoteattr(repr(float(time)))} part=\"{part}\" "
             f"file={quoteattr(Path(file).relative_to(self.path.parent).as_posix())}/>\n".encode()
