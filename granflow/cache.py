@@ -5,6 +5,7 @@ Everything lives under ``$GRANFLOW_CACHE_DIR`` (default ``~/.cache/granflow``); 
 costs only recompilation and recalibration. Keys include a digest of the code that produced an
 entry, so an edited contact law or integrator never reuses a stale result.
 """
+import functools
 import hashlib
 import inspect
 import json
@@ -19,8 +20,9 @@ def cache_dir(kind):
     return directory
 
 
+@functools.cache
 def source_digest(*objects):
-    """A short digest of the source code of functions, classes or modules."""
+    """A short digest of the source code of functions, classes or modules (read once per process)."""
     code = "".join(inspect.getsource(item) for item in objects)
     return hashlib.sha256(code.encode()).hexdigest()[:16]
 
