@@ -114,20 +114,19 @@ class LammpsStepper:
         self._scatter("rmass", state.mass)
 
     def _scatter(self, name, values):
-        import ctypes
-
-        values = np.ascontiguousarray(values, dtype=float)
-        count = values.size // self.simulation.state.count
-        self.lammps.scatter_atoms(name, 1, count, (ctypes.c_double * values.size)(*values.ravel()))
+        """Per-atom ``name`` of atoms 1..N set from ``values`` (N or (N, k) floats), on every rank."""
+        values = np.ascontiguousarray(values, dtype=float).ravel()
+        self.lammps.scatter_atoms(name, 1, values.size // self.simulation.state.count, np.ctypeslib.as_ctypes(values))
 
     def _gather(self, name, count, integer=False):
-        """Per-atom ``name`` of atoms 1..N on every rank, shape (N, count)."""
+        """Per-atom ``name`` of atoms 1..N on every rank, shape (N, count) (a copy of LAMMPS' buffer)."""
         data = self.lammps.gather_atoms(name, 0 if integer else 1, count)
-        return np.array(data[: self.simulation.state.count * count]).reshape(-1, count)
+        return np.ctypeslib.as_array(data)[: self.simulation.state.count * count].reshape(-1, count).copy()
 
     def _per_atom(self, name):
         """Per-atom fix or compute ``name`` (f_ID, c_ID) of atoms 1..N on every rank, (N,)."""
-        return np.array(self.lammps.gather(name, 1, 1)[: self.simulation.state.count], dtype=float)
+        data = self.lammps.gather(name, 1, 1)
+        return np.ctypeslib.as_array(data)[: self.simulation.state.count].astype(float)
 
     def episode_counts(self):
         """Each grain's count of ended base contacts since the grains were made, (N,) (zeros when
