@@ -50,6 +50,8 @@ sort -k1,1 -k2,2g -k3,3n "$tmp/rows" | awk '
                  median(ps, key, n[key]), mb[key], mb[key] * 1024 / f[2] } }' | tee "$tmp/table"
 echo
 echo "granflow / LAMMPS, particle-steps per second at equal workers:"
-awk '{ rate[$1, $2, $3] = $5; sizes[$2] = 1; workers[$3] = 1 }
-     END { for (s in sizes) for (w in workers) if (((("granflow", s, w)) in rate) && ((("lammps", s, w)) in rate))
-             printf "  %7d grains, %d worker(s): %.2f\n", s, w, rate["granflow", s, w] / rate["lammps", s, w] }' "$tmp/table" | sort -k1,1n -k3,3n
+awk '{ rate[$1 SUBSEP $2 SUBSEP $3] = $5; sizes[$2] = 1; workers[$3] = 1 }
+     END { for (s in sizes) for (w in workers) {
+             g = "granflow" SUBSEP s SUBSEP w; l = "lammps" SUBSEP s SUBSEP w
+             if ((g in rate) && (l in rate)) printf "  %7d grains, %d worker(s): %.2f\n", s, w, rate[g] / rate[l] } }' \
+  "$tmp/table" | sort -k1,1n -k3,3n
