@@ -40,6 +40,9 @@ def plot_trajectories(run, path, cycles=3.0, start=None, replica=0):
                       "(add {type: collision_typing} to its diagnostics to mark them)")
     _, variables = read_dataset(run, ("time", "position", "grain_radius", "base_position", "grain_replica",
                                       "interaction_replica", *(INTERACTIONS if typed else ())))
+    if "position" not in variables:
+        raise InputError(f"{run}: no variable position (the run left it out: output.fields); the trajectories "
+                         "need it")
     replicas = int(np.max(variables["grain_replica"].value)) + 1 if "grain_replica" in variables else 1
     if not 0 <= replica < replicas:
         raise InputError(f"--replica: {run} holds replicas 0 to {replicas - 1}, not {replica}")

@@ -29,6 +29,7 @@ import time
 
 import numpy as np
 
+from granflow.errors import InputError
 from granflow.lammps.library import open_lammps
 from granflow.lammps.translate import Translation
 
@@ -97,9 +98,18 @@ class LammpsStepper:
                 "dissipated_energy_source": "inferred: the base's and lid's work less the bed's energy change "
                                             "(LAMMPS does not report its contacts' dissipation)"}
 
-    def _command(self, commands):
+    def _command(self, commands, stepping=False):
+        """Give LAMMPS ``commands``; an error of its is one line: a NumericalError of the run
+        when it stops ``stepping`` the grains (lost atoms: a step too long), else an InputError
+        naming the command (the translation does not suit this LAMMPS)."""
         for command in commands:
-            self.lammps.command(command)
+            try:
+                self.lammps.command(command)
+            except Exception as exc:  # the lammps module raises Exception with LAMMPS' message
+                message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                if stepping:
+                    self.simulation.fail(f"LAMMPS stopped within the next {command.split()[1]} steps ({message})")
+                raise InputError(f"LAMMPS refused {command!r}: {message}") from None
         self.commands += commands
 
     def _create_grains(self):
@@ -165,7 +175,7 @@ class LammpsStepper:
         before = sum(s.energies())
         work = (self._work("base_power"), self._work("lid_power"))
         start = time.perf_counter()
-        self._command([f"run {steps} pre {'no' if self.started else 'yes'} post no"])
+        self._command([f"run {steps} pre {'no' if self.started else 'yes'} post no"], stepping=True)
         self.run_seconds += time.perf_counter() - start
         self.started = True
         s.step_count += steps

@@ -209,3 +209,17 @@ def test_two_mpi_ranks_run_a_bed_of_ten_thousand_grains(tmp_path):
     with xr.open_dataset(path) as ds:
         assert ds.attrs["lammps_ranks"] == 2 and ds.sizes["grain"] == 10000 and ds.sizes["time"] == 3
         assert np.isfinite(ds["position"].values).all() and (ds["position"][-1, :, 2] > 0.0).all()
+
+
+def test_a_step_too_long_for_lammps_stops_the_run_on_one_line_and_keeps_its_frames(tmp_path, capsys):
+    from granflow.cli import main
+
+    path = tmp_path / "lost.nc"
+    code = main(["run", str(CONFIGS / "sheikh2015.yaml"), "-o", str(path), "--set", "run.backend=lammps",
+                 *(item for override in (*LAMMPS_RUN, "run.settle=0", "run.duration=0.01", "run.dt=2e-5",
+                                         "output.interval=0.001") for item in ("--set", override))])
+    errors = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("granflow: warning")]
+    assert code == 3 and len(errors) == 1 and "LAMMPS stopped within the next" in errors[0], errors
+    assert "Lost atoms" in errors[0] and "reduce run.dt" in errors[0]
+    with __import__("netCDF4").Dataset(path) as ds:
+        assert len(ds["time"]) >= 2  # the frames written before it stopped

@@ -41,6 +41,10 @@ def test_a_run_writes_only_the_fields_it_names(tmp_path, capsys):
     capsys.readouterr()
     line = cli_error(capsys, "export", str(path), "-o", str(tmp_path / "bed.xyz"), "--format", "ovito")
     assert "no variable velocity (the run left it out: output.fields)" in line
+    velocities = run(tmp_path, "velocities", "output.fields=[velocity]")
+    capsys.readouterr()
+    line = cli_error(capsys, "plot", "trajectories", str(velocities), "-o", str(tmp_path / "t.png"))
+    assert "no variable position (the run left it out: output.fields)" in line
 
 
 def test_positions_keep_their_image_counts_in_a_periodic_cell(tmp_path):

@@ -163,7 +163,7 @@ class RunFrames:
         every = grain_every(self.dataset)
         indices = [k for k in range(n)[frames] if k % every == 0]
         if not (inside and indices):
-            held = f", those of the grains every {every}th" if every > 1 else ""
+            held = f"; the grains are on every {every} frames from 0" if every > 1 else ""
             raise InputError(f"{self.path}: --frames {_text(frames)} is outside the file's {n} complete frames "
                              f"(0 to {n - 1}{held})")
         step = indices[1] - indices[0] if len(indices) > 1 else 1  # still evenly spaced
