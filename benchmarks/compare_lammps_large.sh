@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Large beds, granflow against LAMMPS on the same bed (issue 17): particle-steps per second of
 # granflow's compiled kernel on 1 and on all threads, and of LAMMPS (run.backend: lammps, the same
-# config translated) on 1 and on all MPI ranks, each from the same inserted and briefly settled bed
+# config translated) on 1 and on all MPI ranks, each in a process of its own (as a user's run is:
+# a threaded kernel timed in one process with a single-thread one runs slower on this machine's
+# virtual cores), each from the same inserted and briefly settled bed
 # (`granflow bench`: the config's bed widened to N grains at the paper's loading, settled for
 # 0.05 s or what ten 2-second budgets allow, then timed in blocks of fixed steps; LAMMPS' time is
 # that inside its runs), REPS alternating repetitions, medians; and the peak memory of each process
@@ -31,7 +33,8 @@ bench() {
 }
 for ((i = 1; i <= REPS; i++)); do
   for size in ${SIZES//,/ }; do
-    bench granflow "$python" -m granflow.cli bench --backends numba --threads "1,$WORKERS"
+    bench granflow "$python" -m granflow.cli bench --backends numba --threads 1
+    bench granflow "$python" -m granflow.cli bench --backends numba --threads "$WORKERS"
     bench lammps "$python" -m granflow.cli bench --backends lammps
     bench lammps "$mpirun" -n "$WORKERS" "$python" -m granflow.cli bench --backends lammps
   done

@@ -5,7 +5,7 @@
 # height profiles of density, velocity and granular temperature; the scale of the beds where
 # convection rolls, heaping and segregation appear. SI units.
 #   granflow run configs/large_bed.yaml -o large.nc
-# (--set run.threads=2 runs the threaded kernel: the same results, not yet faster). dt: auto is 0.31 us, so one base
+# (run.threads: auto runs the threaded kernel on every core; the results are the same on any). dt: auto is 0.31 us, so one base
 # period (20 ms) is 65 000 steps of 10^5 grains: the durations below are a first look (one period
 # settled, one measured); lengthen them for a study. README ("Backends") gives the measured cost.
 run:

@@ -34,8 +34,9 @@ class RunSection:
                          minimum=0, exclusive_minimum=True)
     replicas: int = number(1, doc="independent beds advanced together in one state (replica r: seed + r)",
                            integer=True, minimum=1)
-    threads: object = number("auto", doc="threads of the compiled kernel, or 'auto' (one, for now: "
-                                         "granflow.kernels.threads); results are the same for any count",
+    threads: object = number("auto", doc="threads of the compiled kernel, or 'auto' (every core for beds of "
+                                         "50,000 grains or more, else one: granflow.kernels.threads); results "
+                                         "are the same for any count",
                              integer=True, minimum=1, keyword="auto")
 
 

@@ -39,7 +39,7 @@ def _compiled_stepper(simulation):
     from granflow.kernels.numba_backend import NumbaStepper, kernel_source, kernel_variants, load_kernels
     from granflow.kernels.threads import resolve_threads
 
-    threads = resolve_threads(simulation.config.run.threads)
+    threads = resolve_threads(simulation.config.run.threads, simulation.state.count)
     law_classes, frictions, cell = kernel_variants(simulation.config)
     source, digest = kernel_source(law_classes, frictions, cell, parallel=threads > 1)
     key = simulation.integrator.kernel

@@ -1,7 +1,7 @@
 """The cell's part of the generated kernel header: its periodic axes and its walls.
 
 Each wall's primitive (``granflow.cells.primitives``) is compiled into the kernel as a contact
-law is, and the walls are unrolled in the cell's order into ``mark_near`` and
+law is, and the walls are unrolled in the cell's order into ``mark_near_between`` and
 ``wall_contacts``, which the template's ``forces`` calls per grain (``wall_contact`` there does
 the pair-type's physics). The walls' parameters are data (``Constants.walls``), so cells that
 differ only in their sizes share one compiled kernel.
@@ -11,11 +11,12 @@ from granflow.cache import source_digest
 
 def cell_header(cell, pair_types):
     """The cell part of the kernel header, for ``cell`` = (walls, periods) and the kernel's
-    ``pair_types`` ((tag, pair type), a surface pair type's ``kind`` its index): ``PERIODIC_X``/``_Y``/``_Z`` (constants: numba prunes the
-    minimum-image branches of a cell without periods), each wall primitive's compiled ``near``
-    and ``contact``, and the generated ``mark_near`` (which grains may touch some wall?) and
-    ``wall_contacts`` (grain i's contact with every wall, in the cell's order, through the
-    template's ``wall_contact``). A wall's parameters are row k of ``Constants.walls``."""
+    ``pair_types`` ((tag, pair type), a surface pair type's ``kind`` its index):
+    ``PERIODIC_X``/``_Y``/``_Z`` (constants: numba prunes the minimum-image branches of a cell
+    without periods), each wall primitive's compiled ``near`` and ``contact``, and the generated
+    ``mark_near_between`` (which grains of a range may touch some wall?) and ``wall_contacts``
+    (grain i's contact with every wall, in the cell's order, through the template's
+    ``wall_contact``). A wall's parameters are row k of ``Constants.walls``."""
     walls, periods = cell
     lines = [f"PERIODIC_{axis} = {period > 0.0}" for axis, period in zip("XYZ", periods)]
     kinds = {pair: k for k, (_, pair) in enumerate(pair_types)}
@@ -43,13 +44,14 @@ def cell_header(cell, pair_types):
                  "worst)"]
         slots[wall.pair] += 1
     decorator = "@njit(cache=True, inline='always', error_model='numpy', _nrt=False)"
-    lines += ["@njit(**INLINED_OR_THREADED)", "def mark_near(x, radius, touching, base_z, walls, near):",
+    lines += [decorator, "def mark_near_between(x, radius, touching, base_z, walls, near):",
               '    """near[i]: whether grain i (positions x, flat, m; radii m) may touch some wall or is in',
-              '    a base episode (``touching``); the walls\' parameters are read once, before the loop',
-              '    (threads over grains in the threaded kernel)."""',
+              '    a base episode (``touching``), for the grains of these arrays (views of a range of',
+              '    grains, so that the loop starts at 0: LLVM then vectorises it); the walls\' parameters',
+              '    are read once, before the loop."""',
               *(f"    w{k}_{m} = walls[{k}, {m}]" for k, wall in enumerate(walls)
                 for m in range(len(wall.primitive.parameter_names))),
-              "    for i in prange(radius.shape[0]):",
+              "    for i in range(radius.shape[0]):",
               "        px, py, pz, r = x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i]",
               f"        near[i] = {' | '.join([*near, '(touching[i] != 0)'])}",
               decorator,

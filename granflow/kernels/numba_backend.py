@@ -137,9 +137,9 @@ class NumbaStepper:
                              inverse_inertia, *(np.zeros((rows, width)) for rows, width in zip(slots, columns[1:])),
                              *(np.zeros(rows, dtype=np.uint8) for rows in slots))
         capacity = pair_capacity(n, float(state.radius.min()), cutoff, config.run.max_overlap)
-        cells = CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(n, dtype=np.int64),
+        cells = CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(2 * n, dtype=np.int64),
                          np.empty(3 * n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(6),
-                         np.empty(3, dtype=np.int64))
+                         np.empty(3, dtype=np.int64), np.empty(4 * n))
         kept = capacity if columns[0] else 0  # the previous pairs are kept only for their histories
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
                                  np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))

@@ -40,10 +40,11 @@ contact of species a, b reads row a S + b; a grain of species a against a wall, 
 BaseMotion = namedtuple("BaseMotion", "times position velocity")
 """The base at the end of each step of a kernel call: times (s), height z_b (m), velocity u_b (m/s)."""
 
-CellList = namedtuple("CellList", "head following cell_of partners bounds dims")
-"""Scratch of the cell-list pair search: first grain per cell, next grain in the same cell, each
-grain's cell per axis (3N), one grain's partners, lowest coordinate and extent per axis (m),
-cells per axis."""
+CellList = namedtuple("CellList", "start order cell_of partners bounds dims sorted_x")
+"""Scratch of the cell-list pair search: where each cell's grains start among the grains
+sorted by cell (cells + 1), the sorted grains' indices (then scratch: 2N), each grain's cell per
+axis (3N), one grain's partners, lowest coordinate and extent per axis (m), cells per axis, and
+the sorted grains' positions and radii (m; x y z r per grain, 4N)."""
 
 PairList = namedtuple("PairList", "first second counts reference cells history held previous index")
 """The Verlet pair list: sorted (i < j) candidate pairs, ``counts`` = [pairs (−1: build

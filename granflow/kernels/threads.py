@@ -6,11 +6,13 @@ kernel's, bit for bit, for any thread count: every sum takes its terms in the sa
 (per-pair rows summed per grain in pair order). It is numba's JIT kernel; the ahead-of-time
 modules hold the single-thread kernel only.
 
-``auto`` (the default) is one thread, for now: the threaded kernel is not yet faster than the
-single-thread one (on this 2-core machine, 10⁵ frictional grains: 2.1–3.8 ms per step on one
-thread against 3.6–4.9 ms on two; its per-pair rows and per-grain passes move more memory than
-the single-thread kernel's fused loop saves by splitting the work). When it is, ``auto`` becomes
-the cores this process may use (``available_cores``) for large beds.
+``auto`` (the default) is every core this process may use (``available_cores``) for a run of
+at least ``THREADED_FROM`` grains (all replicas together), else one thread; a sweep runs each
+point on one thread, a point per core (``granflow.analysis.sweep_run``). On this 2-core machine
+(``granflow bench --threads 1,2``, the frictional bed of ``configs/sheikh2015_friction.yaml``):
+10⁵ grains take 0.87–1.18 ms per step on two threads against 1.36–1.88 ms on one (1.5–1.6×);
+at 10⁴ grains the gain is within the machine's spread (62–68 against 84 µs, but slower in some
+processes), and below it the single-thread kernel is faster (3000 grains: 26 against 22 µs).
 """
 import os
 
@@ -25,12 +27,19 @@ def available_cores():
         return os.cpu_count() or 1
 
 
-def resolve_threads(setting):
-    """The threads a run uses for ``run.threads`` = ``setting`` ("auto" or a count); a
-    ConfigError for more than numba can start here."""
-    if setting == "auto":
-        return 1
+THREADED_FROM = 50_000
+"""Grains from which ``auto`` runs the threaded kernel (module docstring)."""
+
+
+def resolve_threads(setting, grains):
+    """The threads a run of ``grains`` grains uses for ``run.threads`` = ``setting`` ("auto" or a
+    count); a ConfigError for more than numba can start here."""
+    if setting == "auto" and grains < THREADED_FROM:
+        return 1  # without importing numba: a one-thread run may load the ahead-of-time kernel
     import numba
+
+    if setting == "auto":
+        return min(available_cores(), numba.config.NUMBA_NUM_THREADS)
 
     if setting > numba.config.NUMBA_NUM_THREADS:
         raise ConfigError("run.threads", f"{setting} is more than the {numba.config.NUMBA_NUM_THREADS} threads numba "

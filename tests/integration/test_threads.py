@@ -8,11 +8,11 @@ from granflow.benchmark import bed_simulation
 from granflow.config import load_config
 from granflow.errors import ConfigError
 from granflow.io.layout import run_identity
-from granflow.kernels.threads import available_cores, resolve_threads
+from granflow.kernels.threads import THREADED_FROM, available_cores, resolve_threads
 from granflow.simulation import Simulation
 from tests.conftest import CONFIGS
 
-pytest.importorskip("numba")
+numba = pytest.importorskip("numba")
 
 FRICTION = CONFIGS / "sheikh2015_friction.yaml"
 
@@ -61,6 +61,16 @@ def test_two_threads_give_one_thread_s_run_bit_for_bit_through_a_checkpoint():
         np.testing.assert_array_equal(a, b)
 
 
+def test_the_gear_integrator_on_two_threads_is_one_thread_s_bit_for_bit():
+    """Gear's force evaluation marks the grains near a wall itself (Verlet's pass over the
+    grains does it on the threads)."""
+    gear = ["integrator={type: gear, values: 5}"]
+    one, two = (advanced(FRICTION, threads, 400, overrides=gear) for threads in (1, 2))
+    assert two.stepper.threads == 2 and one.stepper.neighbour_builds > 1
+    for a, b in zip(outcome(one), outcome(two)):
+        np.testing.assert_array_equal(a, b)
+
+
 @pytest.mark.validation
 @pytest.mark.parametrize("config, radius_ratio", [(CONFIGS / "sheikh2015.yaml", None), (FRICTION, None),
                                                   (FRICTION, 2.0)], ids=["frictionless", "friction", "friction-species"])
@@ -93,9 +103,10 @@ def test_a_periodic_box_with_a_lid_moving_with_the_base_is_the_same_on_2_threads
     np.testing.assert_array_equal(runs[0].stepper.grains.lid_history, runs[1].stepper.grains.lid_history)
 
 
-def test_auto_is_one_thread_until_the_threaded_kernel_is_faster():
-    assert resolve_threads("auto") == 1 and resolve_threads(1) == 1
-    assert resolve_threads(available_cores()) == available_cores()
+def test_auto_is_every_core_for_a_large_bed_and_one_thread_below():
+    cores = min(available_cores(), numba.config.NUMBA_NUM_THREADS)
+    assert resolve_threads("auto", THREADED_FROM - 1) == 1 and resolve_threads("auto", THREADED_FROM) == cores
+    assert resolve_threads(1, 10**6) == 1 and resolve_threads(available_cores(), 40) == available_cores()
 
 
 @pytest.mark.parametrize("overrides, message", [

@@ -10,11 +10,14 @@ the order of ``FRAGMENTS``, into one generated module per combination of laws:
   without sub-models);
 - ``contact_forces.py``: one force evaluation (pairs, side wall, base, gravity, torques) with the
   grain–base episode log and the per-replica accumulators;
+- ``pair_rows.py``: the threaded kernel's pairs: evaluated at once into per-pair rows, then
+  summed per replica and, into the accelerations, per grain in pair order;
 - ``stepping.py``: the entry points: ``evaluate`` (one force evaluation) and the fused step
   loops ``run_verlet`` and ``run_gear``.
 
 The same fragments make the single-thread kernel and the threaded one (the header's
-``PARALLEL``; ``granflow.kernels.threads``), which differ only where a loop runs on numba's
-threads: the loop over pairs, the per-grain pair sums, and the per-element loops.
+``PARALLEL``; ``granflow.kernels.threads``), which differ where a loop runs on numba's threads:
+the threaded kernel's pairs go through ``pair_rows.py``, and its step makes one pass over the
+grains (``step_grains``) where the single-thread kernel makes several flat loops.
 """
-FRAGMENTS = ("pair_search.py", "friction.py", "contact_forces.py", "stepping.py")
+FRAGMENTS = ("pair_search.py", "friction.py", "contact_forces.py", "pair_rows.py", "stepping.py")

@@ -16,7 +16,9 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     order, so both give the same sums. The per-grain work runs in flat loops that vectorise; only
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
     a wall history take the branchy path (``wall_contacts``, on one thread: its sums and the
-    episode log are in grain order)."""
+    episode log are in grain order). The threaded kernel computes the other grains' accelerations
+    as it sums their pairs (``gather_accelerations``), and takes ``scratch.near`` as its caller
+    marked it (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
@@ -31,7 +33,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     if PARALLEL:  # every pair at once into per-pair rows, then summed per grain and replica in pair order
         pair_contacts(grains, v, laws, constants, pairs, scratch.pair_code, scratch.pair_values)
         worst = account_pairs(pairs, replica, per_replica, scratch.pair_code, scratch.pair_values, out)
-        gather_pair_forces(pairs, scratch)
+        gather_accelerations(pairs, scratch, grains, constants.gravity, acceleration)
     else:
         table, tangential, rolling = laws.grain_grain, laws.grain_grain_sliders[0], laws.grain_grain_sliders[1]
         for p in range(pair_count):
@@ -55,15 +57,16 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     if not PARALLEL:
         for e in range(3 * n):  # plus becomes the total force (N)
             plus[e] = 0.0 + (plus[e] - minus[e])
-    mark_near(x, radius, log.touching, base_z, constants.walls, near)
-    if SURFACE_FRICTION:  # a grain whose wall history must be released
-        mark_wall_histories(grains, near)
+        mark_near(grains, log.touching, base_z, constants.walls, near, 1)
     for i in range(n):
         if near[i]:
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-    accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
-    if ROTATION:  # the angular accelerations follow the accelerations
-        angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
+            if PARALLEL:  # its forces are complete (the others' accelerations are gathered)
+                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
+    if not PARALLEL:
+        accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
+        if ROTATION:  # the angular accelerations follow the accelerations
+            angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
     out[OUT_WORST] = worst
 
 
@@ -141,91 +144,11 @@ def account_pair(per_replica, r, code, scalars, worst, out, i, j):
     return worst
 
 
-@njit(**THREADED)
-def pair_contacts(grains, v, laws, constants, pairs, codes, values):
-    """``pair_contact`` of every pair of the list at once (threads), into ``codes`` and the
-    ``PAIR_VALUES`` columns of ``values`` (rows of apart pairs are left as they were). The loop
-    takes arrays and flat records only (numba's threads cannot take nested ones)."""
-    first, second, history, held = pairs.first, pairs.second, pairs.history, pairs.held
-    table, tangential, rolling = laws.grain_grain, laws.grain_grain_sliders[0], laws.grain_grain_sliders[1]
-    for p in prange(pairs.counts[0]):
-        code, force, ti, tj, scalars = pair_contact(p, grains, v, constants, first, second, history, held, table,
-                                                    tangential, rolling)
-        codes[p] = code
-        if code != APART:
-            for k in range(3):
-                values[p, k] = force[k]
-                values[p, 3 + k] = ti[k]
-                values[p, 6 + k] = tj[k]
-            for k in range(6):
-                values[p, 9 + k] = scalars[k]
-
-
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def account_pairs(pairs, replica, per_replica, codes, values, out):
-    """``account_pair`` of every pair in the list's order (one thread: the replicas' sums and
-    the largest overlap come out as from the loop over pairs); returns the largest overlap."""
-    worst = 0.0
-    for p in range(pairs.counts[0]):
-        code = codes[p]
-        if code != APART:
-            i, j = pairs.first[p], pairs.second[p]
-            scalars = (values[p, 9], values[p, 10], values[p, 11], values[p, 12], values[p, 13], values[p, 14])
-            worst = account_pair(per_replica, replica[i], code, scalars, worst, out, i, j)
-    return worst
-
-
-@njit(**THREADED)
-def gather_pair_forces(pairs, scratch):
-    """Each grain's pair forces into ``scratch.plus`` (the total, N) and its pair torques into
-    ``scratch.torque`` (threads over grains), each sum in the pair list's order: the forces as
-    the first grain, less those as the second; the torques as the second grain (its partners
-    of lower index, listed earlier), then as the first. So every sum takes its terms in the
-    order the loop over pairs adds them, for any number of threads (``PairIndex``)."""
-    codes, values, plus, torque = scratch.pair_code, scratch.pair_values, scratch.plus, scratch.torque
-    first_start, second_start, by_second = pairs.index  # arrays: numba's threads cannot take the records
-    grains = first_start.shape[0] - 1
-    blocks = scratch.moved.shape[0]  # the drift's blocks: a few per thread
-    for block in prange(blocks):
-        gather_block(block * grains // blocks, (block + 1) * grains // blocks, codes, values, first_start,
-                     second_start, by_second, plus, torque)
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def gather_block(begin, end, codes, values, first_start, second_start, by_second, plus, torque):
-    """``gather_pair_forces`` of grains ``begin`` to ``end`` − 1: each one's total pair force (N)
-    and pair torque (N m), each component summed in pair order. A function of its own: numba's
-    threads cannot take sums kept as tuples in their loop, and one call per block costs nothing."""
-    for g in range(begin, end):
-        own, opposite, spin = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-        for q in range(second_start[g], second_start[g + 1]):
-            p = by_second[q]
-            if codes[p] == TOUCHING:
-                opposite = add_row(opposite, values, p, 0)
-                if GG_FRICTION:
-                    spin = add_row(spin, values, p, 6)
-        for p in range(first_start[g], first_start[g + 1]):
-            if codes[p] == TOUCHING:
-                own = add_row(own, values, p, 0)
-                if GG_FRICTION:
-                    spin = add_row(spin, values, p, 3)
-        for k in range(3):
-            plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
-            if GG_FRICTION:
-                torque[3 * g + k] = spin[k]
-
-
-@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def add_row(sums, values, p, column):
-    """``sums`` (3 components) plus pair p's columns ``column`` .. ``column`` + 2 of ``values``."""
-    return sums[0] + values[p, column], sums[1] + values[p, column + 1], sums[2] + values[p, column + 2]
-
-
-@njit(**INLINED_OR_THREADED)
 def accelerations(acceleration, plus, minus, inverse_mass, gravity):
     """The accelerations (m/s², flat 3N) from the force sums ``plus`` (N) and 1/m (1/kg), with
     gravity (m/s², down); ``plus`` and ``minus`` are zeroed for the next force evaluation."""
-    for i in prange(inverse_mass.shape[0]):
+    for i in range(inverse_mass.shape[0]):
         for k in range(3):
             acceleration[3 * i + k] = plus[3 * i + k] * inverse_mass[i]
             plus[3 * i + k] = 0.0
@@ -311,14 +234,30 @@ def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, total
 
 
 @njit(**INLINED_OR_THREADED)
-def mark_wall_histories(grains, near):
-    """near[i] also where grain i may hold a nonzero history row with some wall (its ``held``
-    flags, row s N + i of the s-th wall of a pair type: each wall's rows are read in order)."""
+def mark_near(grains, touching, base_z, walls, near, blocks):
+    """``mark_near_between`` (the header's) and, with surface sub-models,
+    ``mark_wall_histories_between`` of every grain, in ``blocks`` ranges of grains (split over
+    the threads in the threaded kernel; one in the single-thread kernel)."""
     n = grains.radius.shape[0]
+    for block in prange(blocks):
+        begin, end = block * n // blocks, (block + 1) * n // blocks
+        mark_near_between(grains.position[3 * begin:3 * end], grains.radius[begin:end], touching[begin:end], base_z,
+                          walls, near[begin:end])
+        if SURFACE_FRICTION:  # a grain whose wall history must be released
+            mark_wall_histories_between(grains, near, begin, end)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def mark_wall_histories_between(grains, near, begin, end):
+    """near[i] also where grain i (``begin`` ≤ i < ``end``) may hold a nonzero history row with
+    some wall (its ``held`` flags, row s N + i of the s-th wall of a pair type: each wall's rows
+    are read in order)."""
+    n, marks = grains.radius.shape[0], near[begin:end]  # views: loops from 0 vectorise
     for flags in (grains.wall_held, grains.base_held, grains.lid_held):
         for s in range(flags.shape[0] // n):
-            for i in prange(n):
-                near[i] = near[i] | (flags[s * n + i] != 0)
+            rows = flags[s * n + begin:s * n + end]
+            for i in range(marks.shape[0]):
+                marks[i] = marks[i] | (rows[i] != 0)
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

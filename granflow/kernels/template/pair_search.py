@@ -7,12 +7,54 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
     cell list of cells at least ``cutoff`` (the largest pair's reach) wide; returns the number
     of pairs, or −(number needed) when ``first``/``second`` are too small.
 
-    ``cells`` is the search's ``CellList`` scratch; ``head`` bounds the number of cells, which
+    ``cells`` is the search's ``CellList`` scratch; ``start`` bounds the number of cells, which
     are widened beyond ``cutoff`` when the grains spread over more (a cell list stays exact with
-    cells at least ``cutoff`` wide). Along an axis with ``period`` (m) > 0 the cells tile the
-    periodic box from ``origin`` (m) and wrap, and distances are the nearest images' (a periodic
-    side is at least twice the cutoff, so no pair is found twice)."""
-    head, following, cell_of, partners, bounds, dims = cells
+    cells at least ``cutoff`` wide). The grains are sorted by cell into a copy of their
+    positions and radii, so that the search reads each neighbouring column of cells as one run
+    of memory. Along an axis with ``period`` (m) > 0 the cells tile the periodic box from
+    ``origin`` (m) and wrap, and distances are the nearest images' (a periodic side is at least
+    twice the cutoff, so no pair is found twice)."""
+    sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin)
+    cell_of, partners, dims = cells.cell_of, cells.partners, cells.dims
+    count = 0
+    for i in range(replica.shape[0]):
+        found = 0
+        for dx in range(-1, 2):
+            cx = neighbour_cell(cell_of[3 * i] + dx, dx, dims[0], PERIODIC_X)
+            if cx < 0:
+                continue
+            for dy in range(-1, 2):
+                cy = neighbour_cell(cell_of[3 * i + 1] + dy, dy, dims[1], PERIODIC_Y)
+                if cy < 0:
+                    continue
+                column = ((replica[i] * dims[0] + cx) * dims[1] + cy) * dims[2]
+                if PERIODIC_Z:  # the column's cells one by one: they may wrap
+                    for dz in range(-1, 2):
+                        cz = neighbour_cell(cell_of[3 * i + 2] + dz, dz, dims[2], True)
+                        if cz >= 0:
+                            found = add_partners(i, x, radius, skin, period, cells, column + cz, column + cz + 1,
+                                                 found)
+                else:  # the three cells along z are one run of the sorted grains
+                    cz = cell_of[3 * i + 2]
+                    found = add_partners(i, x, radius, skin, period, cells, column + max(cz - 1, 0),
+                                         column + min(cz + 1, dims[2] - 1) + 1, found)
+        for m in range(found):
+            if count < first.shape[0]:
+                first[count] = i
+                second[count] = partners[m]
+            count += 1
+    return count if count <= first.shape[0] else -count
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin):
+    """Bin the grains into cells (``build_pairs``): each grain's cell per axis into
+    ``cells.cell_of``, the sorted grains' first index per cell into ``cells.start`` (cell c's
+    grains are ``start[c]`` to ``start[c + 1]`` − 1, in increasing grain order) and their
+    indices, positions and radii into ``cells.order``, ``cells.sorted_x``, and the cells per axis
+    into ``cells.dims``."""
+    start, order, cell_of, bounds, dims, sorted_x = cells.start, cells.order, cells.cell_of, cells.bounds, \
+        cells.dims, cells.sorted_x
     n = replica.shape[0]
     lo, extent = bounds[:3], bounds[3:]
     width = cutoff
@@ -30,12 +72,12 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
         for k in range(3):
             dims[k] = max(1, int(extent[k] / width)) if period[k] > 0.0 else max(1, int(extent[k] / width) + 1)
             total *= dims[k]
-        if total <= head.shape[0]:
+        if total < start.shape[0]:
             break
         width *= 1.26  # about 2^(1/3): halves the cell count
-    for c in range(total):
-        head[c] = -1
-    for i in range(n - 1, -1, -1):  # each cell's list then runs in increasing grain order
+    for c in range(total + 1):
+        start[c] = 0
+    for i in range(n):
         for k in range(3):
             u = x[3 * i + k] - lo[k]
             if period[k] > 0.0:  # the periodic box's cells, dims[k] of them, each ≥ width
@@ -44,52 +86,60 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
             else:
                 cell_of[3 * i + k] = min(dims[k] - 1, int(u / width))
         c = ((replica[i] * dims[0] + cell_of[3 * i]) * dims[1] + cell_of[3 * i + 1]) * dims[2] + cell_of[3 * i + 2]
-        following[i] = head[c]
-        head[c] = i
-    count = 0
-    for i in range(n):
-        found = 0
-        for dx in range(-1, 2):
-            cx = neighbour_cell(cell_of[3 * i] + dx, dx, dims[0], PERIODIC_X)
-            if cx < 0:
-                continue
-            for dy in range(-1, 2):
-                cy = neighbour_cell(cell_of[3 * i + 1] + dy, dy, dims[1], PERIODIC_Y)
-                if cy < 0:
-                    continue
-                for dz in range(-1, 2):
-                    cz = neighbour_cell(cell_of[3 * i + 2] + dz, dz, dims[2], PERIODIC_Z)
-                    if cz < 0:
-                        continue
-                    j = head[((replica[i] * dims[0] + cx) * dims[1] + cy) * dims[2] + cz]
-                    while j >= 0:
-                        if j > i:
-                            d0, d1, d2 = pair_displacement(x, i, j, period)
-                            d2 = d0 * d0 + d1 * d1 + d2 * d2
-                            reach = radius[i] + radius[j] + skin
-                            if d2 < reach * reach:
-                                m = found  # insertion sort: a grain has few partners
-                                while m > 0 and partners[m - 1] > j:
-                                    partners[m] = partners[m - 1]
-                                    m -= 1
-                                partners[m] = j
-                                found += 1
-                        j = following[j]
-        for m in range(found):
-            if count < first.shape[0]:
-                first[count] = i
-                second[count] = partners[m]
-            count += 1
-    return count if count <= first.shape[0] else -count
+        order[i] = c  # for the fill below
+        start[c + 1] += 1
+    for c in range(total):
+        start[c + 1] += start[c]
+    for i in range(n):  # in increasing i: each cell's grains in increasing order
+        c = order[i]
+        m = start[c]
+        start[c] = m + 1
+        order[n + m] = i
+    for c in range(total, 0, -1):  # the fill advanced each start to the next cell's: shift back
+        start[c] = start[c - 1]
+    start[0] = 0
+    for m in range(n):
+        i = order[n + m]
+        order[m] = i
+        for k in range(3):
+            sorted_x[4 * m + k] = x[3 * i + k]
+        sorted_x[4 * m + 3] = radius[i]
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def add_partners(i, x, radius, skin, period, cells, begin, end, found):
+    """Add to ``cells.partners`` (its first ``found`` kept in increasing order) the grains j > i
+    of cells ``begin`` to ``end`` − 1 closer to grain i than r_i + r_j + ``skin`` (m); returns
+    the new count."""
+    start, order, sorted_x, partners = cells.start, cells.order, cells.sorted_x, cells.partners
+    xi, yi, zi, ri = x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i]
+    for m in range(start[begin], start[end]):
+        j = order[m]
+        if j > i:
+            d0, d1, d2 = nearest_images(xi - sorted_x[4 * m], yi - sorted_x[4 * m + 1], zi - sorted_x[4 * m + 2],
+                                        period)
+            d2 = d0 * d0 + d1 * d1 + d2 * d2
+            reach = ri + sorted_x[4 * m + 3] + skin
+            if d2 < reach * reach:
+                f = found  # insertion sort: a grain has few partners
+                while f > 0 and partners[f - 1] > j:
+                    partners[f] = partners[f - 1]
+                    f -= 1
+                partners[f] = j
+                found += 1
+    return found
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def pair_displacement(x, i, j, period):
     """x_i − x_j (m) of the flat positions x, between nearest images along the periodic axes of
     ``period`` (m; the header's ``PERIODIC_X``/``_Y``/``_Z`` say which: numba prunes the rest)."""
-    d0 = x[3 * i] - x[3 * j]
-    d1 = x[3 * i + 1] - x[3 * j + 1]
-    d2 = x[3 * i + 2] - x[3 * j + 2]
+    return nearest_images(x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2], period)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def nearest_images(d0, d1, d2, period):
+    """The displacement (d0, d1, d2) (m) between nearest images along the periodic axes."""
     if PERIODIC_X:
         d0 = minimum_image(d0, period[0])
     if PERIODIC_Y:

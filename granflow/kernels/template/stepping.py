@@ -11,6 +11,8 @@ def evaluate(t, base_z, base_u, grains, acceleration, laws, constants, pairs, to
     if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains,
                          totals.per_replica.shape[0], constants, pairs):
         return False
+    if PARALLEL:  # the threaded force evaluation takes them marked
+        mark_near(grains, log.touching, base_z, constants.walls, scratch.near, scratch.moved.shape[0])
     forces(t, base_z, base_u, grains, grains.velocity, laws, constants, pairs, acceleration, scratch, totals, log)
     return True
 
@@ -35,11 +37,11 @@ def kick(v, a, v_pred, e, finish, dt):
     return speed
 
 
-@njit(**THREADED)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def kick_drift(x, v, a, v_pred, finish, dt):
     """``kick`` and the drift x += dt v on every element (the rotations). Not inlined: LLVM
     vectorises this loop on its own, not split off the step loop's (0.7 µs of a 40-grain step)."""
-    for e in prange(x.shape[0]):
+    for e in range(x.shape[0]):
         x[e] = x[e] + dt * kick(v, a, v_pred, e, finish, dt)
 
 
@@ -53,17 +55,38 @@ def kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2):
     return d * d > axis_limit2
 
 
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def kick_drift_count(x, v, a, v_pred, finish, dt, reference, axis_limit2):
+    """``kick_drift_moved`` of every position element of these arrays (views from a grain's
+    first element: a loop from 0 vectorises, the count too); returns how many moved too far."""
+    far = 0
+    for e in range(reference.shape[0]):
+        far += kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2)
+    return far
+
+
 @njit(**THREADED)
-def kick_drift_blocks(x, v, a, v_pred, finish, dt, reference, axis_limit2, moved):
-    """``kick_drift_moved`` of every position element, by blocks split over the threads, each
-    block's count of moved elements into ``moved``; returns their total (an integer: the same
-    for any split)."""
-    size, blocks = reference.shape[0], moved.shape[0]
+def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touching):
+    """The threaded kernel's pass over the grains (velocity Verlet, accelerations ``a``, the
+    predicted velocities into ``scratch.velocity``), in ranges of grains split over the threads:
+    each range's ``kick_drift_count`` of its positions, ``kick_drift`` of its rotations, and
+    which of its grains may touch a wall (``mark_near``'s, with the base at ``base_z`` (m), into
+    ``scratch.near``); each range's count of moved elements into ``scratch.moved``. Returns their
+    total (an integer: the same for any split)."""
+    x, v, v_pred, near, moved = grains.position, grains.velocity, scratch.velocity, scratch.near, scratch.moved
+    reference, axis_limit2, radius = pairs.reference, constants.axis_limit2, grains.radius
+    n, blocks = radius.shape[0], moved.shape[0]
     for block in prange(blocks):
-        count = 0
-        for e in range(block * size // blocks, (block + 1) * size // blocks):
-            count += kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2)
-        moved[block] = count
+        begin, end = block * n // blocks, (block + 1) * n // blocks
+        b, e = 3 * begin, 3 * end  # views of the range (loops from 0)
+        moved[block] = kick_drift_count(x[b:e], v[b:e], a[b:e], v_pred[b:e], finish, dt, reference[b:e], axis_limit2)
+        if ROTATION:
+            b, e = 3 * (n + begin), 3 * (n + end)
+            kick_drift(x[b:e], v[b:e], a[b:e], v_pred[b:e], finish, dt)
+        mark_near_between(x[3 * begin:3 * end], radius[begin:end], touching[begin:end], base_z, constants.walls,
+                          near[begin:end])
+        if SURFACE_FRICTION:
+            mark_wall_histories_between(grains, near, begin, end)
     far = 0
     for block in range(blocks):
         far += moved[block]
@@ -91,14 +114,12 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     done = steps
     for s in range(steps):
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
-        if PARALLEL:
-            far = kick_drift_blocks(x, v, a, v_pred, finish, dt, reference, axis_limit2, scratch.moved)
+        if PARALLEL:  # one pass over the grains, which marks those near a wall too
+            far = step_grains(grains, a, finish, dt, motion.position[s], constants, pairs, scratch, log.touching)
         else:  # one loop: LLVM vectorises it, the count too
-            far = 0
-            for e in range(positions):
-                far += kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2)
-        if ROTATION:  # the same kicks and drift, no pair-list test
-            kick_drift(x[positions:], v[positions:], a[positions:], v_pred[positions:], finish, dt)
+            far = kick_drift_count(x, v, a, v_pred, finish, dt, reference, axis_limit2)
+            if ROTATION:  # the same kicks and drift, no pair-list test
+                kick_drift(x[positions:], v[positions:], a[positions:], v_pred[positions:], finish, dt)
         if not refresh_pairs(x, far > 0, grains, replicas, constants, pairs):
             done = s
             break
@@ -137,6 +158,8 @@ def run_gear(steps, motion, grains, gear, laws, constants, pairs, totals, log, s
         if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains, replicas,
                              constants, pairs):
             return s
+        if PARALLEL:  # the threaded force evaluation takes them marked
+            mark_near(grains, log.touching, motion.position[s], constants.walls, scratch.near, scratch.moved.shape[0])
         forces(motion.times[s], motion.position[s], motion.velocity[s], grains, velocity, laws, constants, pairs, a,
                scratch, totals, log)
         for e in range(m):
