@@ -57,7 +57,9 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     if not PARALLEL:
         for e in range(3 * n):  # plus becomes the total force (N)
             plus[e] = 0.0 + (plus[e] - minus[e])
-        mark_near(grains, log.touching, base_z, constants.walls, near, 1)
+        mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
+        if SURFACE_FRICTION:  # a grain whose wall history must be released
+            mark_wall_histories_between(grains, near, 0, n)
     for i in range(n):
         if near[i]:
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
