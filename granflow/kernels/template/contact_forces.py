@@ -235,18 +235,23 @@ def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, total
     return worst
 
 
-@njit(**INLINED_OR_THREADED)
-def mark_near(grains, touching, base_z, walls, near, blocks):
-    """``mark_near_between`` (the header's) and, with surface sub-models,
-    ``mark_wall_histories_between`` of every grain, in ``blocks`` ranges of grains (split over
-    the threads in the threaded kernel; one in the single-thread kernel)."""
-    n = grains.radius.shape[0]
+@njit(**THREADED)
+def mark_near(grains, touching, base_z, walls, scratch):
+    """The threaded kernel's ``mark_range`` of every grain into ``scratch.near``, in the ranges of
+    ``scratch.moved``'s blocks, split over the threads."""
+    n, near, blocks = grains.radius.shape[0], scratch.near, scratch.moved.shape[0]
     for block in prange(blocks):
-        begin, end = block * n // blocks, (block + 1) * n // blocks
-        mark_near_between(grains.position[3 * begin:3 * end], grains.radius[begin:end], touching[begin:end], base_z,
-                          walls, near[begin:end])
-        if SURFACE_FRICTION:  # a grain whose wall history must be released
-            mark_wall_histories_between(grains, near, begin, end)
+        mark_range(grains, touching, base_z, walls, near, block * n // blocks, (block + 1) * n // blocks)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def mark_range(grains, touching, base_z, walls, near, begin, end):
+    """``mark_near_between`` (the header's) and, with surface sub-models,
+    ``mark_wall_histories_between`` of grains ``begin`` to ``end`` − 1 into ``near``."""
+    mark_near_between(grains.position[3 * begin:3 * end], grains.radius[begin:end], touching[begin:end], base_z,
+                      walls, near[begin:end])
+    if SURFACE_FRICTION:  # a grain whose wall history must be released
+        mark_wall_histories_between(grains, near, begin, end)
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

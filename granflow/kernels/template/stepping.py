@@ -12,7 +12,7 @@ def evaluate(t, base_z, base_u, grains, acceleration, laws, constants, pairs, to
                          totals.per_replica.shape[0], constants, pairs):
         return False
     if PARALLEL:  # the threaded force evaluation takes them marked
-        mark_near(grains, log.touching, base_z, constants.walls, scratch.near, scratch.moved.shape[0])
+        mark_near(grains, log.touching, base_z, constants.walls, scratch)
     forces(t, base_z, base_u, grains, grains.velocity, laws, constants, pairs, acceleration, scratch, totals, log)
     return True
 
@@ -70,10 +70,10 @@ def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touchi
     """The threaded kernel's pass over the grains (velocity Verlet, accelerations ``a``, the
     predicted velocities into ``scratch.velocity``), in ranges of grains split over the threads:
     each range's ``kick_drift_count`` of its positions, ``kick_drift`` of its rotations, and
-    which of its grains may touch a wall (``mark_near``'s, with the base at ``base_z`` (m), into
-    ``scratch.near``); each range's count of moved elements into ``scratch.moved``. Returns their
-    total (an integer: the same for any split)."""
-    x, v, v_pred, near, moved = grains.position, grains.velocity, scratch.velocity, scratch.near, scratch.moved
+    which of its grains may touch a wall (``mark_range``, with the base at ``base_z`` (m)); each
+    range's count of moved elements into ``scratch.moved``. Returns their total (an integer: the
+    same for any split)."""
+    x, v, v_pred, moved, near = grains.position, grains.velocity, scratch.velocity, scratch.moved, scratch.near
     reference, axis_limit2, radius = pairs.reference, constants.axis_limit2, grains.radius
     n, blocks = radius.shape[0], moved.shape[0]
     for block in prange(blocks):
@@ -83,10 +83,7 @@ def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touchi
         if ROTATION:
             b, e = 3 * (n + begin), 3 * (n + end)
             kick_drift(x[b:e], v[b:e], a[b:e], v_pred[b:e], finish, dt)
-        mark_near_between(x[3 * begin:3 * end], radius[begin:end], touching[begin:end], base_z, constants.walls,
-                          near[begin:end])
-        if SURFACE_FRICTION:
-            mark_wall_histories_between(grains, near, begin, end)
+        mark_range(grains, touching, base_z, constants.walls, near, begin, end)
     far = 0
     for block in range(blocks):
         far += moved[block]
@@ -159,7 +156,7 @@ def run_gear(steps, motion, grains, gear, laws, constants, pairs, totals, log, s
                              constants, pairs):
             return s
         if PARALLEL:  # the threaded force evaluation takes them marked
-            mark_near(grains, log.touching, motion.position[s], constants.walls, scratch.near, scratch.moved.shape[0])
+            mark_near(grains, log.touching, motion.position[s], constants.walls, scratch)
         forces(motion.times[s], motion.position[s], motion.velocity[s], grains, velocity, laws, constants, pairs, a,
                scratch, totals, log)
         for e in range(m):
