@@ -45,7 +45,8 @@ SURFACE_HISTORIES = ("wall_history", "base_history", "lid_history", "wall_held",
 """The ``Grains`` fields of the wall contacts' histories (an evaluation that must not advance
 them works on copies)."""
 BLOCKS_PER_THREAD = 4
-"""Blocks of positions per thread in the threaded kernel's drift (a slow thread holds up less)."""
+"""Blocks per thread of the threaded kernel's passes over the grains and of its pair search (a slow
+thread holds up less)."""
 CHUNK_STEPS = 1 << 13
 """Steps per kernel call (base motion is tabulated per chunk)."""
 def numba_available():
@@ -137,8 +138,10 @@ class NumbaStepper:
                              inverse_inertia, *(np.zeros((rows, width)) for rows, width in zip(slots, columns[1:])),
                              *(np.zeros(rows, dtype=np.uint8) for rows in slots))
         capacity = pair_capacity(n, float(state.radius.min()), cutoff, config.run.max_overlap)
+        blocks = BLOCKS_PER_THREAD * threads if threads > 1 else 1
         cells = CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(2 * n, dtype=np.int64),
-                         np.empty(3 * n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(6),
+                         np.empty(capacity, dtype=np.int32), np.empty(n, dtype=np.int64),
+                         np.zeros(n + 1, dtype=np.int64), np.zeros(blocks, dtype=np.int64), np.empty(6),
                          np.empty(3, dtype=np.int64), np.empty(4 * n))
         kept = capacity if columns[0] else 0  # the previous pairs are kept only for their histories
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
@@ -157,7 +160,7 @@ class NumbaStepper:
         self.scratch = Scratch(np.empty(width), np.empty(width), np.zeros(3 * n), np.zeros(3 * n),
                                np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0),
                                np.zeros(threaded, dtype=np.uint8), np.zeros((threaded, PAIR_VALUES)),
-                               np.zeros(BLOCKS_PER_THREAD * threads if threaded else 0, dtype=np.int64))
+                               np.zeros(blocks if threaded else 0, dtype=np.int64))
         # plus, minus and torque: zero between calls
         z_b, u_b, _ = s.driver.motion(0.0)
         self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step

@@ -40,11 +40,14 @@ contact of species a, b reads row a S + b; a grain of species a against a wall, 
 BaseMotion = namedtuple("BaseMotion", "times position velocity")
 """The base at the end of each step of a kernel call: times (s), height z_b (m), velocity u_b (m/s)."""
 
-CellList = namedtuple("CellList", "start order cell_of partners bounds dims sorted_x")
+CellList = namedtuple("CellList", "start order found run_start pair_start block_used bounds dims sorted_x")
 """Scratch of the cell-list pair search: where each cell's grains start among the grains
-sorted by cell (cells + 1), the sorted grains' indices (then scratch: 2N), each grain's cell per
-axis (3N), one grain's partners, lowest coordinate and extent per axis (m), cells per axis, and
-the sorted grains' positions and radii (m; x y z r per grain, 4N)."""
+sorted by cell (cells + 1), the sorted grains' indices (then scratch: 2N), each grain's partners
+as runs (int32, the pair capacity), where each grain's run starts (N), each grain's count of
+partners, then where its pairs start in the list (N + 1), the entries each range of the
+threaded search used (one per block; one in the single-thread kernel), lowest coordinate and
+extent per axis (m), cells per axis, and the sorted grains' positions and radii (m; x y z r per
+grain, 4N)."""
 
 PairList = namedtuple("PairList", "first second counts reference cells history held previous index")
 """The Verlet pair list: sorted (i < j) candidate pairs, ``counts`` = [pairs (−1: build

@@ -10,51 +10,27 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
     ``cells`` is the search's ``CellList`` scratch; ``start`` bounds the number of cells, which
     are widened beyond ``cutoff`` when the grains spread over more (a cell list stays exact with
     cells at least ``cutoff`` wide). The grains are sorted by cell into a copy of their
-    positions and radii, so that the search reads each neighbouring column of cells as one run
-    of memory. Along an axis with ``period`` (m) > 0 the cells tile the periodic box from
-    ``origin`` (m) and wrap, and distances are the nearest images' (a periodic side is at least
-    twice the cutoff, so no pair is found twice)."""
+    positions and radii (``sort_by_cell``) and searched cell by cell, so that grains searched
+    one after the other read the same neighbouring cells' memory (``search_cells``: each
+    grain's partners into a run of ``cells.found``, in ranges of cells split over the threads);
+    the runs are then laid out in grain order (``lay_out_pairs``). Along an axis with ``period``
+    (m) > 0 the cells tile the periodic box from ``origin`` (m) and wrap, and distances are the
+    nearest images' (a periodic side is at least twice the cutoff, so no pair is found twice)."""
     sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin)
-    cell_of, partners, dims = cells.cell_of, cells.partners, cells.dims
-    count = 0
-    for i in range(replica.shape[0]):
-        found = 0
-        for dx in range(-1, 2):
-            cx = neighbour_cell(cell_of[3 * i] + dx, dx, dims[0], PERIODIC_X)
-            if cx < 0:
-                continue
-            for dy in range(-1, 2):
-                cy = neighbour_cell(cell_of[3 * i + 1] + dy, dy, dims[1], PERIODIC_Y)
-                if cy < 0:
-                    continue
-                column = ((replica[i] * dims[0] + cx) * dims[1] + cy) * dims[2]
-                if PERIODIC_Z:  # the column's cells one by one: they may wrap
-                    for dz in range(-1, 2):
-                        cz = neighbour_cell(cell_of[3 * i + 2] + dz, dz, dims[2], True)
-                        if cz >= 0:
-                            found = add_partners(i, x, radius, skin, period, cells, column + cz, column + cz + 1,
-                                                 found)
-                else:  # the three cells along z are one run of the sorted grains
-                    cz = cell_of[3 * i + 2]
-                    found = add_partners(i, x, radius, skin, period, cells, column + max(cz - 1, 0),
-                                         column + min(cz + 1, dims[2] - 1) + 1, found)
-        for m in range(found):
-            if count < first.shape[0]:
-                first[count] = i
-                second[count] = partners[m]
-            count += 1
-    return count if count <= first.shape[0] else -count
+    blocks = cells.block_used.shape[0]
+    if not search_cells(cells, skin, period, replicas, blocks) and blocks > 1:
+        search_cells(cells, skin, period, replicas, 1)  # a range's share overflowed: one range, all of it
+    return lay_out_pairs(cells, first, second)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin):
-    """Bin the grains into cells (``build_pairs``): each grain's cell per axis into
-    ``cells.cell_of``, the sorted grains' first index per cell into ``cells.start`` (cell c's
-    grains are ``start[c]`` to ``start[c + 1]`` − 1, in increasing grain order) and their
-    indices, positions and radii into ``cells.order``, ``cells.sorted_x``, and the cells per axis
-    into ``cells.dims``."""
-    start, order, cell_of, bounds, dims, sorted_x = cells.start, cells.order, cells.cell_of, cells.bounds, \
-        cells.dims, cells.sorted_x
+    """Bin the grains into cells (``build_pairs``): the sorted grains' first index per cell into
+    ``cells.start`` (cell c's grains are ``start[c]`` to ``start[c + 1]`` − 1, in increasing grain
+    order; c = ((replica dims_x + cell_x) dims_y + cell_y) dims_z + cell_z) and their indices,
+    positions and radii into ``cells.order``, ``cells.sorted_x``, and the cells per axis into
+    ``cells.dims``."""
+    start, order, bounds, dims, sorted_x = cells.start, cells.order, cells.bounds, cells.dims, cells.sorted_x
     n = replica.shape[0]
     lo, extent = bounds[:3], bounds[3:]
     width = cutoff
@@ -78,14 +54,14 @@ def sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin):
     for c in range(total + 1):
         start[c] = 0
     for i in range(n):
+        c = replica[i]
         for k in range(3):
             u = x[3 * i + k] - lo[k]
             if period[k] > 0.0:  # the periodic box's cells, dims[k] of them, each ≥ width
                 u = u - period[k] * np.floor(u / period[k])
-                cell_of[3 * i + k] = min(dims[k] - 1, int(u * dims[k] / period[k]))
+                c = c * dims[k] + min(dims[k] - 1, int(u * dims[k] / period[k]))
             else:
-                cell_of[3 * i + k] = min(dims[k] - 1, int(u / width))
-        c = ((replica[i] * dims[0] + cell_of[3 * i]) * dims[1] + cell_of[3 * i + 1]) * dims[2] + cell_of[3 * i + 2]
+                c = c * dims[k] + min(dims[k] - 1, int(u / width))
         order[i] = c  # for the fill below
         start[c + 1] += 1
     for c in range(total):
@@ -106,28 +82,134 @@ def sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin):
         sorted_x[4 * m + 3] = radius[i]
 
 
+@njit(**THREADED)
+def search_cells(cells, skin, period, replicas, blocks):
+    """Every sorted grain's partners (``search_slabs``), in ``blocks`` ranges of slabs (the cells
+    of one replica and one x) split over the threads, each range writing its grains' runs into
+    its share of ``cells.found`` (in proportion to its grains); ``cells.block_used`` gets each
+    range's entries, or −1 when its share overflowed. Returns whether none did (the counts are
+    right either way)."""
+    start, order, sorted_x, dims, used = cells.start, cells.order, cells.sorted_x, cells.dims, cells.block_used
+    found, run_start, pair_start = cells.found, cells.run_start, cells.pair_start  # arrays: numba's threads
+    n, capacity = run_start.shape[0], found.shape[0]                          # cannot take the records
+    slabs, column = replicas * dims[0], dims[1] * dims[2]
+    for block in prange(blocks):
+        s0, s1 = block * slabs // blocks, (block + 1) * slabs // blocks
+        share = (start[s0 * column] * capacity // max(n, 1), start[s1 * column] * capacity // max(n, 1))
+        used[block] = search_slabs((start, dims), (order, sorted_x), (found, run_start, pair_start), skin, period,
+                                   (s0, s1), share)
+    clean = True
+    for block in range(blocks):
+        clean = clean and used[block] >= 0
+    return clean
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def search_slabs(grid, grains, runs, skin, period, slabs, share):
+    """The partners of the sorted grains of slabs ``slabs[0]`` to ``slabs[1]`` − 1, cell by cell:
+    ``grid`` = (start, dims), ``grains`` = (order, sorted_x) and ``runs`` = (found, run_start,
+    pair_start) of the ``CellList``; each grain i's partners into ``found`` from
+    ``run_start[i]`` on, within ``share`` = (first, end) entries, and their count into
+    ``pair_start[i + 1]``. Returns the entries used, or −1 when the share overflowed."""
+    start, dims = grid
+    found, run_start, pair_start = runs
+    run, end = share
+    for slab in range(slabs[0], slabs[1]):
+        r, cx = slab // dims[0], slab % dims[0]
+        for cy in range(dims[1]):
+            for cz in range(dims[2]):
+                c = (slab * dims[1] + cy) * dims[2] + cz
+                for m in range(start[c], start[c + 1]):
+                    count = 0
+                    for dx in range(-1, 2):
+                        nx = neighbour_cell(cx + dx, dx, dims[0], PERIODIC_X)
+                        for dy in range(-1, 2):
+                            ny = neighbour_cell(cy + dy, dy, dims[1], PERIODIC_Y)
+                            if nx >= 0 and ny >= 0:
+                                count = column_partners(m, grains, (start, ((r * dims[0] + nx) * dims[1] + ny) * dims[2],
+                                                        cz, dims[2]), skin, period, (found, run, end), count)
+                    i = grains[0][m]
+                    run_start[i] = run
+                    pair_start[i + 1] = count
+                    run += count
+    return run - share[0] if run <= end else -1
+
+
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def add_partners(i, x, radius, skin, period, cells, begin, end, found):
-    """Add to ``cells.partners`` (its first ``found`` kept in increasing order) the grains j > i
-    of cells ``begin`` to ``end`` − 1 closer to grain i than r_i + r_j + ``skin`` (m); returns
-    the new count."""
-    start, order, sorted_x, partners = cells.start, cells.order, cells.sorted_x, cells.partners
-    xi, yi, zi, ri = x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i]
-    for m in range(start[begin], start[end]):
-        j = order[m]
+def column_partners(m, grains, column, skin, period, out, count):
+    """``add_partners`` of sorted grain m from the cells of one column next to its own cell:
+    ``column`` = (start, the column's first cell, the grain's cell along z, cells along z);
+    returns the new count."""
+    start, first_cell, cz, cells_z = column
+    if PERIODIC_Z:  # the column's cells one by one: they may wrap
+        for dz in range(-1, 2):
+            nz = neighbour_cell(cz + dz, dz, cells_z, True)
+            if nz >= 0:
+                count = add_partners(m, grains, skin, period, (start[first_cell + nz], start[first_cell + nz + 1]),
+                                     out, count)
+        return count
+    # the three cells along z are one run of the sorted grains
+    return add_partners(m, grains, skin, period, (start[first_cell + max(cz - 1, 0)],
+                                                  start[first_cell + min(cz + 1, cells_z - 1) + 1]), out, count)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def add_partners(m, grains, skin, period, between, out, count):
+    """Add the sorted grains ``between[0]`` to ``between[1]`` − 1 of index j > i (grain i is
+    sorted grain m; ``grains`` = (order, sorted_x)) closer to grain i than r_i + r_j + ``skin``
+    (m) to its run ``out`` = (found, run, end): ``found[run:run + count]``, kept in increasing
+    order, not written past ``end`` (its share; the count goes on); returns the new count."""
+    order, sorted_x = grains
+    found, run, end = out
+    i = order[m]
+    xi, yi, zi, ri = sorted_x[4 * m], sorted_x[4 * m + 1], sorted_x[4 * m + 2], sorted_x[4 * m + 3]
+    for q in range(between[0], between[1]):
+        j = order[q]
         if j > i:
-            d0, d1, d2 = nearest_images(xi - sorted_x[4 * m], yi - sorted_x[4 * m + 1], zi - sorted_x[4 * m + 2],
+            d0, d1, d2 = nearest_images(xi - sorted_x[4 * q], yi - sorted_x[4 * q + 1], zi - sorted_x[4 * q + 2],
                                         period)
             d2 = d0 * d0 + d1 * d1 + d2 * d2
-            reach = ri + sorted_x[4 * m + 3] + skin
+            reach = ri + sorted_x[4 * q + 3] + skin
             if d2 < reach * reach:
-                f = found  # insertion sort: a grain has few partners
-                while f > 0 and partners[f - 1] > j:
-                    partners[f] = partners[f - 1]
-                    f -= 1
-                partners[f] = j
-                found += 1
-    return found
+                if run + count < end:  # insertion sort: a grain has few partners
+                    f = count
+                    while f > 0 and found[run + f - 1] > j:
+                        found[run + f] = found[run + f - 1]
+                        f -= 1
+                    found[run + f] = j
+                count += 1
+    return count
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def lay_out_pairs(cells, first, second):
+    """The searched runs (``search_cells``) as the pair list: grain i's pairs (i, its partners
+    in increasing order) from ``cells.pair_start[i]`` (made the running sum of the counts) on, in
+    ranges of grains split over the threads; returns the number of pairs, or −(number needed)
+    when ``first``/``second`` are too small."""
+    pair_start = cells.pair_start
+    n = pair_start.shape[0] - 1
+    pair_start[0] = 0
+    for i in range(n):
+        pair_start[i + 1] += pair_start[i]
+    total = pair_start[n]
+    if total > first.shape[0]:
+        return -total
+    fill_pairs(cells.found, cells.run_start, pair_start, first, second, cells.block_used.shape[0])
+    return total
+
+
+@njit(**THREADED)
+def fill_pairs(found, run_start, pair_start, first, second, blocks):
+    """Pairs ``pair_start[i]`` to ``pair_start[i + 1]`` − 1 are grain i with its run of ``found``
+    (from ``run_start[i]``), in ``blocks`` ranges of grains."""
+    n = run_start.shape[0]
+    for block in prange(blocks):
+        for i in range(block * n // blocks, (block + 1) * n // blocks):
+            offset = run_start[i] - pair_start[i]
+            for p in range(pair_start[i], pair_start[i + 1]):
+                first[p] = i
+                second[p] = found[offset + p]
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
