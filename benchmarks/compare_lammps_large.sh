@@ -7,7 +7,10 @@
 # (`granflow bench`: the config's bed widened to N grains at the paper's loading, settled for
 # 0.05 s or what ten 2-second budgets allow, then timed in blocks of fixed steps; LAMMPS' time is
 # that inside its runs), REPS alternating repetitions, medians; and the peak memory of each process
-# (its resident set, MB, and per grain).
+# (its resident set, MB, and per grain). Around each process, `python -m granflow.core_scaling`
+# times a compute-bound loop on WORKERS threads against one: the "cores" column is the lowest of
+# a row's (at best WORKERS; well below it, this virtual machine's cores were shared with other work,
+# and the timings on several threads or ranks measure that).
 # usage: benchmarks/compare_lammps_large.sh [SIZES]      (default 1e4,1e5; e.g. 1e4,1e5,1e6)
 #        REPS=3 repetitions; CONFIG=configs/sheikh2015_friction.yaml; WORKERS=$(nproc) threads and ranks.
 #        Needs the lammps extra (pip install -e ".[lammps]": lammps[mpi], mpi4py) and mpirun on PATH
@@ -24,12 +27,14 @@ mpirun=$(dirname "$python")/mpirun
 [[ -f "$CONFIG" ]] || { echo "compare_lammps_large.sh: $CONFIG not found" >&2; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
-# one `granflow bench` call; appends "code grains workers us/step particle-steps/s peak-MB" rows
+# one `granflow bench` call; appends "code grains workers us/step particle-steps/s peak-MB cores" rows
 bench() {
-  local code=$1; shift
+  local code=$1 before after; shift
+  before=$("$python" -m granflow.core_scaling "$WORKERS")
   /usr/bin/time -f "%M" -o "$tmp/rss" "$@" --config "$CONFIG" --sizes "$size" --repeats 5 > "$tmp/out"
-  awk -v code="$code" -v rss="$(tail -1 "$tmp/rss")" '/^(numba|lammps) +[0-9]/ {print code, $2, $4, $5, $7, rss / 1024}' \
-    "$tmp/out" | tee -a "$tmp/rows"
+  after=$("$python" -m granflow.core_scaling "$WORKERS")
+  awk -v code="$code" -v rss="$(tail -1 "$tmp/rss")" -v cores="$(printf '%s\n%s\n' "$before" "$after" | sort -g | head -1)" \
+    '/^(numba|lammps) +[0-9]/ {print code, $2, $4, $5, $7, rss / 1024, cores}' "$tmp/out" | tee -a "$tmp/rows"
 }
 for ((i = 1; i <= REPS; i++)); do
   for size in ${SIZES//,/ }; do
@@ -40,17 +45,18 @@ for ((i = 1; i <= REPS; i++)); do
   done
 done
 echo
-echo "code      grains workers  median us/step  median particle-steps/s  peak MB  kB/grain"
+echo "code      grains workers  median us/step  median particle-steps/s  peak MB  kB/grain  cores"
 sort -k1,1 -k2,2g -k3,3n "$tmp/rows" | awk '
   { key = $1 " " $2 " " $3; n[key]++; us[key, n[key]] = $4; ps[key, n[key]] = $5; mb[key] = ($6 > mb[key] ? $6 : mb[key])
+    cores[key] = (n[key] == 1 || $7 < cores[key] ? $7 : cores[key])
     if (!(key in seen)) { seen[key] = 1; order[++keys] = key } }
   function median(a, key, count,    i, j, t, v) {
     for (i = 1; i <= count; i++) v[i] = a[key, i]
     for (i = 1; i <= count; i++) for (j = i + 1; j <= count; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
     return count % 2 ? v[(count + 1) / 2] : (v[count / 2] + v[count / 2 + 1]) / 2 }
   END { for (k = 1; k <= keys; k++) { key = order[k]; split(key, f, " ")
-          printf "%-9s %7d %7d  %14.1f  %23.3e  %7.0f  %8.2f\n", f[1], f[2], f[3], median(us, key, n[key]),
-                 median(ps, key, n[key]), mb[key], mb[key] * 1024 / f[2] } }' | tee "$tmp/table"
+          printf "%-9s %7d %7d  %14.1f  %23.3e  %7.0f  %8.2f  %5.2f\n", f[1], f[2], f[3], median(us, key, n[key]),
+                 median(ps, key, n[key]), mb[key], mb[key] * 1024 / f[2], cores[key] } }' | tee "$tmp/table"
 echo
 echo "granflow / LAMMPS, particle-steps per second at equal workers:"
 awk '{ rate[$1 SUBSEP $2 SUBSEP $3] = $5; sizes[$2] = 1; workers[$3] = 1 }

@@ -41,12 +41,19 @@ def main(args):
         report = world_rank() == 0
     if args.radius_ratio is not None and report:
         print(f"bidisperse beds: grains and grains {args.radius_ratio:g} times larger, in equal volumes", flush=True)
+    several = max(threads) if max(threads) > 1 else None  # the cores' own scaling, before and after
+    if several:
+        from granflow.core_scaling import describe
+
+        print(describe(several, "before"), flush=True)
     for backend in backends:
         rows = [row for replicas in replica_counts
                 for row in bench_table(args.config, sizes, args.repeats, backend=backend, replicas=replicas,
                                        radius_ratio=args.radius_ratio, threads=threads)]
         if report:
             print(format_table(rows, backend), flush=True)
+    if several:
+        print(describe(several, "after"), flush=True)
     return 0
 
 

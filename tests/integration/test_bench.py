@@ -18,6 +18,21 @@ def test_bench_prints_a_row_per_size_and_replica_count(capsys):
         assert particle_rate == pytest.approx(rate * 40 * int(row[2]), rel=1e-3)
 
 
+def test_bench_on_several_threads_prints_the_cores_scaling_before_and_after(capsys):
+    """The scaling of granflow.core_scaling's reference loop brackets the table (how far the
+    machine's cores gave their throughput while the threads were timed)."""
+    import numba
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("numba can start one thread here")
+    assert main(["bench", "--sizes", "40", "--repeats", "1", "--backends", "numba", "--threads", "1,2"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].startswith("cores (before): 2 threads ran") and lines[-1].startswith("cores (after): 2 threads ran")
+    assert [line.split()[3] for line in lines[2:-1]] == ["1", "2"]
+    for line in (lines[0], lines[-1]):
+        assert float(line.split("loop ")[1].split("x")[0]) > 0.0
+
+
 @pytest.mark.parametrize("argv, message", [(["--replicas", "0"], "--replicas: expected positive integers"),
                                            (["--sizes", "2.5"], "--sizes: expected comma-separated integers"),
                                            (["--threads", "2"], "--threads: threads are the numba backend's")])
