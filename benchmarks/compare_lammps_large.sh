@@ -10,9 +10,12 @@
 # (its resident set, MB, and per grain). Around each process, `python -m granflow.core_scaling`
 # times a compute-bound loop on WORKERS threads against one: the "cores" column is the lowest of
 # a row's (at best WORKERS; well below it, this virtual machine's cores were shared with other work,
-# and the timings on several threads or ranks measure that).
+# and the timings on several threads or ranks measure that). A process whose lower figure is under
+# MIN_CORES (default 0.7 WORKERS) is timed again after a pause, up to RETRIES times (default 3),
+# granflow's and LAMMPS' alike; the last timing is kept.
 # usage: benchmarks/compare_lammps_large.sh [SIZES]      (default 1e4,1e5; e.g. 1e4,1e5,1e6)
-#        REPS=3 repetitions; CONFIG=configs/sheikh2015_friction.yaml; WORKERS=$(nproc) threads and ranks.
+#        REPS=3 repetitions; CONFIG=configs/sheikh2015_friction.yaml; WORKERS=$(nproc) threads and ranks;
+#        MIN_CORES, RETRIES (above).
 #        Needs the lammps extra (pip install -e ".[lammps]": lammps[mpi], mpi4py) and mpirun on PATH
 #        or beside the Python interpreter.
 set -euo pipefail
@@ -21,6 +24,8 @@ SIZES=${1:-1e4,1e5}
 REPS=${REPS:-3}
 CONFIG=${CONFIG:-$here/configs/sheikh2015_friction.yaml}
 WORKERS=${WORKERS:-$(nproc)}
+MIN_CORES=${MIN_CORES:-$(awk -v w="$WORKERS" 'BEGIN {print 0.7 * w}')}
+RETRIES=${RETRIES:-3}
 python=$(command -v python3)
 mpirun=$(dirname "$python")/mpirun
 [[ -x "$mpirun" ]] || mpirun=$(command -v mpirun) || { echo "compare_lammps_large.sh: no mpirun" >&2; exit 2; }
@@ -29,11 +34,15 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 # one `granflow bench` call; appends "code grains workers us/step particle-steps/s peak-MB cores" rows
 bench() {
-  local code=$1 before after; shift
-  before=$("$python" -m granflow.core_scaling "$WORKERS")
-  /usr/bin/time -f "%M" -o "$tmp/rss" "$@" --config "$CONFIG" --sizes "$size" --repeats 5 > "$tmp/out"
-  after=$("$python" -m granflow.core_scaling "$WORKERS")
-  awk -v code="$code" -v rss="$(tail -1 "$tmp/rss")" -v cores="$(printf '%s\n%s\n' "$before" "$after" | sort -g | head -1)" \
+  local code=$1 attempt cores; shift
+  for ((attempt = 1; attempt <= RETRIES; attempt++)); do
+    cores=$("$python" -m granflow.core_scaling "$WORKERS")
+    /usr/bin/time -f "%M" -o "$tmp/rss" "$@" --config "$CONFIG" --sizes "$size" --repeats 5 > "$tmp/out"
+    cores=$(printf '%s\n%s\n' "$cores" "$("$python" -m granflow.core_scaling "$WORKERS")" | sort -g | head -1)
+    awk -v c="$cores" -v m="$MIN_CORES" 'BEGIN {exit !(c >= m)}' && break
+    if ((attempt < RETRIES)); then echo "($code, $size grains: cores $cores < $MIN_CORES, timed again)" >&2; sleep 20; fi
+  done
+  awk -v code="$code" -v rss="$(tail -1 "$tmp/rss")" -v cores="$cores" \
     '/^(numba|lammps) +[0-9]/ {print code, $2, $4, $5, $7, rss / 1024, cores}' "$tmp/out" | tee -a "$tmp/rows"
 }
 for ((i = 1; i <= REPS; i++)); do

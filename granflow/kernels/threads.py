@@ -13,6 +13,9 @@ point on one thread, a point per core (``granflow.analysis.sweep_run``). On this
 10⁵ grains take 0.87–1.18 ms per step on two threads against 1.36–1.88 ms on one (1.5–1.6×);
 at 10⁴ grains the gain is within the machine's spread (62–68 against 84 µs, but slower in some
 processes), and below it the single-thread kernel is faster (3000 grains: 26 against 22 µs).
+Those spreads are the machine's: for spells of tens of seconds its two virtual cores run even a
+compute-bound loop 0.9× as fast on two threads as on one, against 1.65× otherwise
+(``granflow.core_scaling``, which the benchmarks print beside their figures).
 """
 import os
 
