@@ -64,5 +64,10 @@ def describe(threads, when):
 if __name__ == "__main__":
     from granflow.kernels.threads import available_cores
 
-    count = int(sys.argv[1]) if len(sys.argv) > 1 else min(available_cores(), numba.config.NUMBA_NUM_THREADS)
-    print(f"{core_scaling(count):.2f}")
+    limit = numba.config.NUMBA_NUM_THREADS
+    count = sys.argv[1] if len(sys.argv) > 1 else str(min(available_cores(), limit))
+    if not count.isdigit() or not 1 <= int(count) <= limit:
+        print(f"granflow.core_scaling: THREADS must be an integer from 1 to {limit} (NUMBA_NUM_THREADS), got "
+              f"{count!r}", file=sys.stderr)
+        sys.exit(2)
+    print(f"{core_scaling(int(count)):.2f}")

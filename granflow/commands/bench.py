@@ -44,6 +44,9 @@ def main(args):
     several = max(threads) if max(threads) > 1 else None  # the cores' own scaling, before and after
     if several:
         from granflow.core_scaling import describe
+        from granflow.kernels.threads import resolve_threads
+
+        resolve_threads(several, 0)  # more threads than numba can start: one line, before any timing
 
         print(describe(several, "before"), flush=True)
     for backend in backends:

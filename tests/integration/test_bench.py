@@ -33,9 +33,21 @@ def test_bench_on_several_threads_prints_the_cores_scaling_before_and_after(caps
         assert float(line.split("loop ")[1].split("x")[0]) > 0.0
 
 
+@pytest.mark.parametrize("count", ["0", "4096", "two"])
+def test_the_cores_check_rejects_a_thread_count_it_cannot_start_in_one_line(count):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "granflow.core_scaling", count], capture_output=True, text=True)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.strip().splitlines() == [done.stderr.strip()] and f"got {count!r}" in done.stderr
+
+
 @pytest.mark.parametrize("argv, message", [(["--replicas", "0"], "--replicas: expected positive integers"),
                                            (["--sizes", "2.5"], "--sizes: expected comma-separated integers"),
-                                           (["--threads", "2"], "--threads: threads are the numba backend's")])
+                                           (["--threads", "2"], "--threads: threads are the numba backend's"),
+                                           (["--threads", "1,4096", "--backends", "numba"],
+                                            "run.threads: 4096 is more than the")])
 def test_bench_rejects_bad_counts(capsys, argv, message):
     assert main(["bench", *argv]) == 2
     assert message in capsys.readouterr().err
