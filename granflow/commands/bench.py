@@ -47,7 +47,6 @@ def main(args):
         from granflow.kernels.threads import resolve_threads
 
         resolve_threads(several, 0)  # more threads than numba can start: one line, before any timing
-
         print(describe(several, "before"), flush=True)
     for backend in backends:
         rows = [row for replicas in replica_counts

@@ -62,6 +62,16 @@ def pair_capacity(count, radius, cutoff, max_overlap):
     return int(count * per_grain / 2) + count + 16
 
 
+def cell_list(grains, replicas, capacity, blocks):
+    """The pair search's ``CellList`` scratch for ``grains`` grains (all replicas), ``replicas``
+    replicas, a pair list of ``capacity`` pairs and ``blocks`` ranges of the search (one in the
+    single-thread kernel)."""
+    n = grains
+    return CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(2 * n, dtype=np.int64),
+                    np.empty(capacity, dtype=np.int32), np.empty(n, dtype=np.int64), np.zeros(n + 1, dtype=np.int64),
+                    np.zeros(blocks, dtype=np.int64), np.empty(6), np.empty(3, dtype=np.int64), np.empty(4 * n))
+
+
 def kernel_variants(config):
     """What ``kernel_source`` takes for ``config``: per pair type, its law classes and its
     ``ContactFriction`` variants (``granflow.kernels.species_variants``; none and a frictionless
@@ -139,10 +149,7 @@ class NumbaStepper:
                              *(np.zeros(rows, dtype=np.uint8) for rows in slots))
         capacity = pair_capacity(n, float(state.radius.min()), cutoff, config.run.max_overlap)
         blocks = BLOCKS_PER_THREAD * threads if threads > 1 else 1
-        cells = CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(2 * n, dtype=np.int64),
-                         np.empty(capacity, dtype=np.int32), np.empty(n, dtype=np.int64),
-                         np.zeros(n + 1, dtype=np.int64), np.zeros(blocks, dtype=np.int64), np.empty(6),
-                         np.empty(3, dtype=np.int64), np.empty(4 * n))
+        cells = cell_list(n, replicas, capacity, blocks)
         kept = capacity if columns[0] else 0  # the previous pairs are kept only for their histories
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
                                  np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))

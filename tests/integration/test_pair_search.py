@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from granflow.config import load_config
-from granflow.kernels.numba_backend import kernel_source, kernel_variants, load_kernels
-from granflow.kernels.records import CellList
+from granflow.kernels.numba_backend import cell_list, kernel_source, kernel_variants, load_kernels
 from tests.conftest import CONFIGS
 
 pytest.importorskip("numba")
@@ -34,15 +33,11 @@ def brute_force(x, radius, replica, period):
     return first, second
 
 
-def search(module, x, radius, replica, period, capacity, blocks, found=None):
-    """``build_pairs`` of grains at ``x`` (N, 3) with pair arrays of ``capacity`` and ``blocks``
-    ranges of the search (``found`` entries for the runs: ``capacity`` unless given); returns
-    (count, first, second, cells)."""
+def search(module, x, radius, replica, period, capacity, blocks):
+    """``build_pairs`` of grains at ``x`` (N, 3) with pair arrays (and runs) of ``capacity`` and
+    ``blocks`` ranges of the search; returns (count, first, second, cells)."""
     n, replicas = len(radius), int(replica.max()) + 1
-    cells = CellList(np.empty(8 * n + 512 * replicas, dtype=np.int64), np.empty(2 * n, dtype=np.int64),
-                     np.empty(capacity if found is None else found, dtype=np.int32), np.empty(n, dtype=np.int64),
-                     np.zeros(n + 1, dtype=np.int64), np.zeros(blocks, dtype=np.int64), np.empty(6),
-                     np.empty(3, dtype=np.int64), np.empty(4 * n))
+    cells = cell_list(n, replicas, capacity, blocks)
     first, second = np.empty(capacity, dtype=np.int64), np.empty(capacity, dtype=np.int64)
     cutoff = 2.0 * radius.max() + SKIN
     count = module.build_pairs(np.ascontiguousarray(x).reshape(-1), radius, SKIN, replica, replicas, cutoff, first,
