@@ -26,6 +26,8 @@ CONFIG=${CONFIG:-$here/configs/sheikh2015_friction.yaml}
 WORKERS=${WORKERS:-$(nproc)}
 MIN_CORES=${MIN_CORES:-$(awk -v w="$WORKERS" 'BEGIN {print 0.7 * w}')}
 RETRIES=${RETRIES:-3}
+[[ "$RETRIES" =~ ^[1-9][0-9]*$ ]] || { echo "compare_lammps_large.sh: RETRIES must be a positive integer, got '$RETRIES'" >&2; exit 2; }
+[[ "$MIN_CORES" =~ ^[0-9]+([.][0-9]*)?$ ]] || { echo "compare_lammps_large.sh: MIN_CORES must be a number, got '$MIN_CORES'" >&2; exit 2; }
 python=$(command -v python3)
 mpirun=$(dirname "$python")/mpirun
 [[ -x "$mpirun" ]] || mpirun=$(command -v mpirun) || { echo "compare_lammps_large.sh: no mpirun" >&2; exit 2; }

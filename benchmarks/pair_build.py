@@ -31,8 +31,14 @@ def milliseconds(call, repeats):
 
 
 def main():
-    grains = int(float(sys.argv[1])) if len(sys.argv) > 1 else 100_000
-    repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    try:
+        grains = int(float(sys.argv[1])) if len(sys.argv) > 1 else 100_000
+        repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    except ValueError:
+        grains = repeats = 0
+    if grains < 2 or repeats < 1:
+        print(f"pair_build.py: usage: pair_build.py [GRAINS >= 2] [REPEATS >= 1], got {sys.argv[1:]}", file=sys.stderr)
+        sys.exit(2)
     bed = bed_simulation(CONFIG, grains, ["run.settle=0", "run.threads=2"])
     step_cost(bed, 2000, 1)
     stepper, constants = bed.stepper, bed.stepper.constants
