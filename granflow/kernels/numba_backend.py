@@ -154,8 +154,10 @@ class NumbaStepper:
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
                                  np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))
         threaded = capacity if threads > 1 else 0  # the threaded kernel's per-pair rows and their index
-        index = PairIndex(np.zeros(n + 1 if threaded else 0, dtype=np.int64),
-                          np.zeros(n + 1 if threaded else 0, dtype=np.int64), np.zeros(threaded, dtype=np.int64))
+        per_grain = n + 1 if threaded else 0
+        index = PairIndex(np.zeros(per_grain, dtype=np.int64), np.zeros(per_grain, dtype=np.int64),
+                          np.zeros(threaded, dtype=np.int64), np.zeros(n if threaded else 0, dtype=np.int64),
+                          np.zeros(per_grain, dtype=np.int64))
         self.pairs = PairList(first=np.empty(capacity, dtype=np.int64), second=np.empty(capacity, dtype=np.int64),
                               counts=np.array([-1, 0], dtype=np.int64), reference=np.zeros(3 * n), cells=cells,
                               history=np.zeros((capacity, columns[0])), held=np.zeros(capacity, dtype=np.uint8),
@@ -167,7 +169,8 @@ class NumbaStepper:
         self.scratch = Scratch(np.empty(width), np.empty(width), np.zeros(3 * n), np.zeros(3 * n),
                                np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0),
                                np.zeros(threaded, dtype=np.uint8), np.zeros((threaded, PAIR_VALUES)),
-                               np.zeros(blocks if threaded else 0, dtype=np.int64))
+                               np.zeros(blocks if threaded else 0, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                               np.zeros(blocks, dtype=np.int64))
         # plus, minus and torque: zero between calls
         z_b, u_b, _ = s.driver.motion(0.0)
         self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step

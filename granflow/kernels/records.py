@@ -57,11 +57,12 @@ no columns without grain–grain sub-models), whether each row may be nonzero (`
 as ``Grains.wall_held``), a ``PreviousPairs`` to carry them through a rebuild and the
 ``PairIndex`` the threaded kernel sums each grain's pairs by."""
 
-PairIndex = namedtuple("PairIndex", "first_start second_start by_second")
+PairIndex = namedtuple("PairIndex", "first_start second_start by_second paired paired_start")
 """Each grain's pairs, for the threaded kernel's per-grain sums in pair order: grain g's pairs as
 the first grain are ``first_start[g]`` to ``first_start[g + 1]``, as the second grain
-``by_second[second_start[g]:second_start[g + 1]]`` (pair indices, increasing); (N + 1,), (N +
-1,), (capacity,) int64, rebuilt with the list (empty in the single-thread kernel)."""
+``by_second[second_start[g]:second_start[g + 1]]`` (pair indices, increasing); the grains that
+have some pair, increasing, ``paired[paired_start[g]]`` the first from grain g on; (N + 1,), (N +
+1,), (capacity,), (N,), (N + 1,) int64, rebuilt with the list (empty in the single-thread kernel)."""
 
 PreviousPairs = namedtuple("PreviousPairs", "first second history held")
 """The pair list before a rebuild (same capacities as the ``PairList``; empty without
@@ -85,15 +86,18 @@ touches the base and its open episode [start (s), grain velocity in (m/s), base 
 ωx, ωy, ωz (rad/s, zero without rotation) in]; the ended episodes' grains and rows
 (``EPISODE_FIELDS``) and their count (1,)."""
 
-Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values moved")
+Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values moved "
+                                 "near_grains near_counts")
 """Per-call work space: a velocity and an acceleration (flat as ``Grains.position``; Verlet's
 predicted velocity, Gear's velocity and acceleration), the per-grain pair-force sums ``plus``
 and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,), the
 torque sums (flat 3N, zero between force evaluations; empty without rotation), and the
 threaded kernel's per-pair results: what each pair found (capacity,) uint8 and its forces,
 torques and sums (capacity, 15) (the template's ``pair_contact``; empty in the single-thread
-kernel), and the count of positions moved too far per block of them (blocks,) int64 (one block in
-the single-thread kernel, a few per thread in the threaded one)."""
+kernel), the count of positions moved too far per block of them (blocks,) int64 (one block in
+the single-thread kernel, a few per thread in the threaded one), and the near grains of each
+block, listed in increasing order from the block's first grain on (N,) int64, with their
+count per block (blocks,) int64 (``list_near``; one block in the single-thread kernel)."""
 
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``Accumulators.out``."""

@@ -2,12 +2,14 @@
 the pairs of a brute-force search, in the list's order (sorted by first, then second grain):
 in a cylinder, in a periodic box with replicas, when a range of the threaded search overflows
 its share of the runs (it searches again in one range), and it reports the pairs needed when
-the list is too small."""
+the list is too small. The threaded kernel's index of the list (``index_pairs``) and the list of
+grains near a wall (``list_near``) are what numpy finds."""
 import numpy as np
 import pytest
 
 from granflow.config import load_config
 from granflow.kernels.numba_backend import cell_list, kernel_source, kernel_variants, load_kernels
+from granflow.kernels.records import PairIndex, PairList
 from tests.conftest import CONFIGS
 
 pytest.importorskip("numba")
@@ -96,3 +98,35 @@ def test_a_list_too_small_reports_the_pairs_needed(parallel):
     needed = len(brute_force(x, radius, replica, np.zeros(3))[0])
     count, *_ = search(module, x, radius, replica, (0.0, 0.0, 0.0), needed - 1, 8 if parallel else 1)
     assert count == -needed
+
+
+def test_the_index_gives_each_grains_pairs_in_pair_order_and_the_grains_that_have_some():
+    module = kernel(load_config(CONFIGS / "sheikh2015.yaml"), True)
+    x, radius, replica = cylinder_bed(np.random.default_rng(9), n=2000)
+    count, first, second, cells = search(module, x, radius, replica, (0.0, 0.0, 0.0), 100_000, 8)
+    n = len(radius)
+    index = PairIndex(np.zeros(n + 1, dtype=np.int64), np.zeros(n + 1, dtype=np.int64),
+                      np.zeros(count, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(n + 1, dtype=np.int64))
+    nothing = np.zeros(0)
+    pairs = PairList(first, second, np.array([count, 1]), nothing, cells, np.zeros((count, 0)),
+                     np.zeros(count, dtype=np.uint8), None, index)
+    module.index_pairs(pairs)
+    grains = np.arange(n + 1)
+    assert np.array_equal(index.first_start, np.searchsorted(first, grains))
+    by_second = np.argsort(second, kind="stable")  # each grain's pairs as the second grain, in pair order
+    assert np.array_equal(index.by_second, by_second)
+    assert np.array_equal(index.second_start, np.searchsorted(second[by_second], grains))
+    paired = np.union1d(first, second)
+    assert 0 < len(paired) < n
+    assert np.array_equal(index.paired[:len(paired)], paired)
+    assert np.array_equal(index.paired_start, np.searchsorted(paired, grains))
+
+
+@pytest.mark.parametrize("parallel", [False, True], ids=["one thread", "threads"])
+def test_the_near_grains_are_listed_in_increasing_order(parallel):
+    module = kernel(load_config(CONFIGS / "sheikh2015.yaml"), parallel)
+    near = np.random.default_rng(4).random(300) < 0.1
+    listed = np.full(300, -1, dtype=np.int64)
+    count = module.list_near(near, listed, 1000)
+    assert count == near.sum() > 10
+    assert np.array_equal(listed[:count], 1000 + np.flatnonzero(near))

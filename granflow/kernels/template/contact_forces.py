@@ -15,10 +15,10 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     pair on the threads into per-pair rows and then sums them per replica and per grain in pair
     order, so both give the same sums. The per-grain work runs in flat loops that vectorise; only
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
-    a wall history take the branchy path (``wall_contacts``, on one thread: its sums and the
-    episode log are in grain order). The threaded kernel computes the other grains' accelerations
-    as it sums their pairs (``gather_accelerations``), and takes ``scratch.near`` as its caller
-    marked it (``step_grains`` or ``mark_near``)."""
+    a wall history take the branchy path (``wall_contacts``, on one thread, from the list of them,
+    ``list_near``: its sums and the episode log are in grain order). The threaded kernel computes
+    the other grains' accelerations as it sums their pairs (``gather_accelerations``), and takes
+    ``scratch.near`` and its list as its caller marked them (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
@@ -60,8 +60,11 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
         if SURFACE_FRICTION:  # a grain whose wall history must be released
             mark_wall_histories_between(grains, near, 0, n)
-    for i in range(n):
-        if near[i]:
+        scratch.near_counts[0] = list_near(near, scratch.near_grains, 0)
+    blocks = scratch.near_counts.shape[0]
+    for block in range(blocks):  # the near grains, in increasing order
+        listed = block * n // blocks
+        for i in scratch.near_grains[listed:listed + scratch.near_counts[block]]:
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
             if PARALLEL:  # its forces are complete (the others' accelerations are gathered)
                 grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
@@ -237,21 +240,37 @@ def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, total
 
 @njit(**THREADED)
 def mark_near(grains, touching, base_z, walls, scratch):
-    """The threaded kernel's ``mark_range`` of every grain into ``scratch.near``, in the ranges of
-    ``scratch.moved``'s blocks, split over the threads."""
+    """The threaded kernel's ``mark_range`` of every grain into ``scratch.near`` and
+    ``scratch.near_grains``, in the ranges of ``scratch.moved``'s blocks, split over the threads."""
     n, near, blocks = grains.radius.shape[0], scratch.near, scratch.moved.shape[0]
+    near_grains, near_counts = scratch.near_grains, scratch.near_counts
     for block in prange(blocks):
-        mark_range(grains, touching, base_z, walls, near, block * n // blocks, (block + 1) * n // blocks)
+        near_counts[block] = mark_range(grains, touching, base_z, walls, near, near_grains, block * n // blocks,
+                                        (block + 1) * n // blocks)
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def mark_range(grains, touching, base_z, walls, near, begin, end):
+def mark_range(grains, touching, base_z, walls, near, listed, begin, end):
     """``mark_near_between`` (the header's) and, with surface sub-models,
-    ``mark_wall_histories_between`` of grains ``begin`` to ``end`` − 1 into ``near``."""
+    ``mark_wall_histories_between`` of grains ``begin`` to ``end`` − 1 into ``near``; then
+    ``list_near`` of them into ``listed`` from ``begin`` on. Returns how many are near."""
     mark_near_between(grains.position[3 * begin:3 * end], grains.radius[begin:end], touching[begin:end], base_z,
                       walls, near[begin:end])
     if SURFACE_FRICTION:  # a grain whose wall history must be released
         mark_wall_histories_between(grains, near, begin, end)
+    return list_near(near[begin:end], listed[begin:end], begin)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def list_near(near, listed, first):
+    """The grains of a range whose ``near`` flag is set (views from its first grain, whose index
+    is ``first``), into ``listed`` in increasing order; returns how many. No branch: the force
+    evaluation then visits these few grains instead of testing every grain on one thread."""
+    count = 0
+    for i in range(near.shape[0]):
+        listed[count] = first + i
+        count += near[i]
+    return count
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

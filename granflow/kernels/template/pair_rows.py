@@ -35,6 +35,11 @@ def account_pairs(pairs, replica, per_replica, codes, values, out):
     return worst
 
 
+GATHER_GRAINS = 512
+"""Grains whose accelerations ``gather_block`` sets at a time (24 kB of each kind: they stay in
+cache while their pairs are added)."""
+
+
 @njit(**THREADED)
 def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
     """Each grain's pair force (N) and pair torque (N m) from the per-pair rows (threads over
@@ -45,57 +50,94 @@ def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
     (``scratch.near``) gets them in ``scratch.plus`` and ``scratch.torque`` for its wall
     contacts; the others get their accelerations (m/s², rad/s², flat as ``Grains.position``)
     into ``acceleration`` at once, as ``accelerations`` and ``angular_accelerations`` compute
-    them."""
+    them (``gather_block``)."""
     codes, values, near, plus, torque = scratch.pair_code, scratch.pair_values, scratch.near, scratch.plus, scratch.torque
-    first_start, second_start, by_second = pairs.index  # arrays: numba's threads cannot take the records
-    inverse_mass, inverse_inertia = grains.inverse_mass, grains.inverse_inertia
+    first_start, second_start, by_second, paired, paired_start = pairs.index  # arrays: numba's threads
+    inverse_mass, inverse_inertia = grains.inverse_mass, grains.inverse_inertia  # cannot take the records
     n = inverse_mass.shape[0]
     blocks = scratch.moved.shape[0]  # the drift's blocks: a few per thread
     for block in prange(blocks):
         b, e = block * n // blocks, (block + 1) * n // blocks  # views of the range: its loop starts at 0
         spin = acceleration[3 * (n + b):3 * (n + e)] if ROTATION else acceleration[:0]
-        gather_block((codes, values, by_second), (first_start[b:e + 1], second_start[b:e + 1]), near[b:e],
+        gather_block((codes, values, by_second), (b, first_start[b:e + 1], second_start[b:e + 1]),
+                     paired[paired_start[b]:paired_start[e]], near[b:e],
                      (plus[3 * b:3 * e], torque[3 * b:3 * e] if ROTATION else torque),
                      (inverse_mass[b:e], inverse_inertia[b:e] if ROTATION else inverse_inertia), gravity,
                      (acceleration[3 * b:3 * e], spin))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def gather_block(rows, starts, near, sums, inverses, gravity, accelerations):
+def gather_block(rows, starts, paired, near, sums, inverses, gravity, accelerations):
     """``gather_accelerations`` of a range of grains: ``rows`` = (codes, values, by_second) of
-    every pair; the range's ``starts`` (first_start, second_start: one more than its grains),
-    ``near``, ``sums`` (plus, torque), ``inverses`` (1/m, 1/I) and ``accelerations`` (linear,
-    angular), views from its first grain. A function of its own: numba's threads cannot take
-    sums kept as tuples in their loop, and one call per block costs nothing."""
+    every pair; ``starts`` = (the range's first grain, and its first_start and second_start: one
+    more than its grains); the grains of the range that have some pair (``paired``, increasing);
+    the range's ``near``, ``sums`` (plus, torque), ``inverses`` (1/m, 1/I) and ``accelerations``
+    (linear, angular), views from its first grain.
+
+    In runs of ``GATHER_GRAINS`` grains, every grain first gets the accelerations of no pair
+    force (``free_fall``), then ``gather_grain`` sums the pairs of those that have some. Testing
+    every grain for pairs instead, a branch taken by a few grains in no pattern, cost most of
+    this pass (at 10⁵ grains, 0.17 pairs per grain). A function of its own: numba's threads
+    cannot take sums kept as tuples in their loop, and one call per block costs nothing."""
+    begin, first_start, second_start = starts
+    linear, angular = accelerations
+    grains, k = near.shape[0], 0
+    for low in range(0, grains, GATHER_GRAINS):
+        high = min(low + GATHER_GRAINS, grains)
+        free_fall(linear[3 * low:3 * high], angular[3 * low:3 * high] if ROTATION else angular, gravity)
+        while k < paired.shape[0] and paired[k] - begin < high:
+            gather_grain(paired[k] - begin, rows, (first_start, second_start), near, sums, inverses, gravity,
+                         accelerations)
+            k += 1
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def free_fall(linear, angular, gravity):
+    """The accelerations of grains without pair forces (m/s², rad/s²; views from a grain's first
+    element, so that the loops start at 0 and vectorise), as ``gather_grain`` computes them from
+    empty sums: (0.0 + (0.0 − 0.0)) / m = +0.0 and 0.0 / I = +0.0 for any finite 1/m and 1/I,
+    but gravity (m/s², down)."""
+    for g in range(linear.shape[0] // 3):
+        linear[3 * g] = 0.0
+        linear[3 * g + 1] = 0.0
+        linear[3 * g + 2] = 0.0 - gravity
+    for e in range(angular.shape[0]):
+        angular[e] = 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
+    """Grain g's pair sums, in ``gather_block``'s views (``rows`` = (codes, values, by_second),
+    ``starts`` = (first_start, second_start)): into ``sums`` if it is ``near`` a wall, else as
+    its accelerations."""
     codes, values, by_second = rows
     first_start, second_start = starts
     plus, torque = sums
     inverse_mass, inverse_inertia = inverses
     linear, angular = accelerations
-    for g in range(near.shape[0]):
-        own, opposite, spin = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-        for q in range(second_start[g], second_start[g + 1]):
-            p = by_second[q]
-            if codes[p] == TOUCHING:
-                opposite = add_row(opposite, values, p, 0)
-                if GG_FRICTION:
-                    spin = add_row(spin, values, p, 6)
-        for p in range(first_start[g], first_start[g + 1]):
-            if codes[p] == TOUCHING:
-                own = add_row(own, values, p, 0)
-                if GG_FRICTION:
-                    spin = add_row(spin, values, p, 3)
-        if near[g]:
-            for k in range(3):
-                plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
-                if ROTATION:
-                    torque[3 * g + k] = spin[k]
-        else:
-            for k in range(3):
-                linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
-                if ROTATION:
-                    angular[3 * g + k] = spin[k] * inverse_inertia[g]
-            linear[3 * g + 2] -= gravity
+    own, opposite, spin = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    for q in range(second_start[g], second_start[g + 1]):
+        p = by_second[q]
+        if codes[p] == TOUCHING:
+            opposite = add_row(opposite, values, p, 0)
+            if GG_FRICTION:
+                spin = add_row(spin, values, p, 6)
+    for p in range(first_start[g], first_start[g + 1]):
+        if codes[p] == TOUCHING:
+            own = add_row(own, values, p, 0)
+            if GG_FRICTION:
+                spin = add_row(spin, values, p, 3)
+    if near[g]:
+        for k in range(3):
+            plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
+            if ROTATION:
+                torque[3 * g + k] = spin[k]
+    else:
+        for k in range(3):
+            linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
+            if ROTATION:
+                angular[3 * g + k] = spin[k] * inverse_inertia[g]
+        linear[3 * g + 2] -= gravity
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

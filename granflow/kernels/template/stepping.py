@@ -70,10 +70,12 @@ def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touchi
     """The threaded kernel's pass over the grains (velocity Verlet, accelerations ``a``, the
     predicted velocities into ``scratch.velocity``), in ranges of grains split over the threads:
     each range's ``kick_drift_count`` of its positions, ``kick_drift`` of its rotations, and
-    which of its grains may touch a wall (``mark_range``, with the base at ``base_z`` (m)); each
-    range's count of moved elements into ``scratch.moved``. Returns their total (an integer: the
+    which of its grains may touch a wall (``mark_range``, with the base at ``base_z`` (m), into
+    ``scratch.near`` and listed in ``scratch.near_grains``); each range's count of moved elements
+    into ``scratch.moved``. Returns their total (an integer: the
     same for any split)."""
     x, v, v_pred, moved, near = grains.position, grains.velocity, scratch.velocity, scratch.moved, scratch.near
+    near_grains, near_counts = scratch.near_grains, scratch.near_counts
     reference, axis_limit2, radius = pairs.reference, constants.axis_limit2, grains.radius
     n, blocks = radius.shape[0], moved.shape[0]
     for block in prange(blocks):
@@ -83,7 +85,7 @@ def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touchi
         if ROTATION:
             b, e = 3 * (n + begin), 3 * (n + end)
             kick_drift(x[b:e], v[b:e], a[b:e], v_pred[b:e], finish, dt)
-        mark_range(grains, touching, base_z, constants.walls, near, begin, end)
+        near_counts[block] = mark_range(grains, touching, base_z, constants.walls, near, near_grains, begin, end)
     far = 0
     for block in range(blocks):
         far += moved[block]
