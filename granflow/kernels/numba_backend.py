@@ -154,10 +154,8 @@ class NumbaStepper:
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
                                  np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))
         threaded = capacity if threads > 1 else 0  # the threaded kernel's per-pair rows and their index
-        per_grain = n + 1 if threaded else 0
-        index = PairIndex(np.zeros(per_grain, dtype=np.int64), np.zeros(per_grain, dtype=np.int64),
-                          np.zeros(threaded, dtype=np.int64), np.zeros(n if threaded else 0, dtype=np.int64),
-                          np.zeros(per_grain, dtype=np.int64))
+        index = PairIndex(np.zeros(n + 1 if threaded else 0, dtype=np.int64),
+                          np.zeros(n + 1 if threaded else 0, dtype=np.int64), np.zeros(threaded, dtype=np.int64))
         self.pairs = PairList(first=np.empty(capacity, dtype=np.int64), second=np.empty(capacity, dtype=np.int64),
                               counts=np.array([-1, 0], dtype=np.int64), reference=np.zeros(3 * n), cells=cells,
                               history=np.zeros((capacity, columns[0])), held=np.zeros(capacity, dtype=np.uint8),

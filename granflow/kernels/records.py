@@ -57,12 +57,11 @@ no columns without grain–grain sub-models), whether each row may be nonzero (`
 as ``Grains.wall_held``), a ``PreviousPairs`` to carry them through a rebuild and the
 ``PairIndex`` the threaded kernel sums each grain's pairs by."""
 
-PairIndex = namedtuple("PairIndex", "first_start second_start by_second paired paired_start")
+PairIndex = namedtuple("PairIndex", "first_start second_start by_second")
 """Each grain's pairs, for the threaded kernel's per-grain sums in pair order: grain g's pairs as
 the first grain are ``first_start[g]`` to ``first_start[g + 1]``, as the second grain
-``by_second[second_start[g]:second_start[g + 1]]`` (pair indices, increasing); the grains that
-have some pair, increasing, ``paired[paired_start[g]]`` the first from grain g on; (N + 1,), (N +
-1,), (capacity,), (N,), (N + 1,) int64, rebuilt with the list (empty in the single-thread kernel)."""
+``by_second[second_start[g]:second_start[g + 1]]`` (pair indices, increasing); (N + 1,), (N +
+1,), (capacity,) int64, rebuilt with the list (empty in the single-thread kernel)."""
 
 PreviousPairs = namedtuple("PreviousPairs", "first second history held")
 """The pair list before a rebuild (same capacities as the ``PairList``; empty without

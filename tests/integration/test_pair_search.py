@@ -100,26 +100,20 @@ def test_a_list_too_small_reports_the_pairs_needed(parallel):
     assert count == -needed
 
 
-def test_the_index_gives_each_grains_pairs_in_pair_order_and_the_grains_that_have_some():
+def test_the_index_gives_each_grains_pairs_in_pair_order():
     module = kernel(load_config(CONFIGS / "sheikh2015.yaml"), True)
     x, radius, replica = cylinder_bed(np.random.default_rng(9), n=2000)
     count, first, second, cells = search(module, x, radius, replica, (0.0, 0.0, 0.0), 100_000, 8)
     n = len(radius)
-    index = PairIndex(np.zeros(n + 1, dtype=np.int64), np.zeros(n + 1, dtype=np.int64),
-                      np.zeros(count, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(n + 1, dtype=np.int64))
-    nothing = np.zeros(0)
-    pairs = PairList(first, second, np.array([count, 1]), nothing, cells, np.zeros((count, 0)),
+    index = PairIndex(np.zeros(n + 1, dtype=np.int64), np.zeros(n + 1, dtype=np.int64), np.zeros(count, dtype=np.int64))
+    pairs = PairList(first, second, np.array([count, 1]), np.zeros(0), cells, np.zeros((count, 0)),
                      np.zeros(count, dtype=np.uint8), None, index)
     module.index_pairs(pairs)
     grains = np.arange(n + 1)
     assert np.array_equal(index.first_start, np.searchsorted(first, grains))
     by_second = np.argsort(second, kind="stable")  # each grain's pairs as the second grain, in pair order
-    assert np.array_equal(index.by_second, by_second)
+    assert count > 1000 and np.array_equal(index.by_second, by_second)
     assert np.array_equal(index.second_start, np.searchsorted(second[by_second], grains))
-    paired = np.union1d(first, second)
-    assert 0 < len(paired) < n
-    assert np.array_equal(index.paired[:len(paired)], paired)
-    assert np.array_equal(index.paired_start, np.searchsorted(paired, grains))
 
 
 @pytest.mark.parametrize("parallel", [False, True], ids=["one thread", "threads"])

@@ -35,11 +35,6 @@ def account_pairs(pairs, replica, per_replica, codes, values, out):
     return worst
 
 
-GATHER_GRAINS = 512
-"""Grains whose accelerations ``gather_block`` sets at a time (24 kB of each kind: they stay in
-cache while their pairs are added)."""
-
-
 @njit(**THREADED)
 def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
     """Each grain's pair force (N) and pair torque (N m) from the per-pair rows (threads over
@@ -52,43 +47,46 @@ def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
     into ``acceleration`` at once, as ``accelerations`` and ``angular_accelerations`` compute
     them (``gather_block``)."""
     codes, values, near, plus, torque = scratch.pair_code, scratch.pair_values, scratch.near, scratch.plus, scratch.torque
-    first_start, second_start, by_second, paired, paired_start = pairs.index  # arrays: numba's threads
-    inverse_mass, inverse_inertia = grains.inverse_mass, grains.inverse_inertia  # cannot take the records
+    first, second = pairs.first, pairs.second  # arrays: numba's threads cannot take the records
+    first_start, second_start, by_second = pairs.index
+    inverse_mass, inverse_inertia = grains.inverse_mass, grains.inverse_inertia
     n = inverse_mass.shape[0]
     blocks = scratch.moved.shape[0]  # the drift's blocks: a few per thread
     for block in prange(blocks):
         b, e = block * n // blocks, (block + 1) * n // blocks  # views of the range: its loop starts at 0
         spin = acceleration[3 * (n + b):3 * (n + e)] if ROTATION else acceleration[:0]
-        gather_block((codes, values, by_second), (b, first_start[b:e + 1], second_start[b:e + 1]),
-                     paired[paired_start[b]:paired_start[e]], near[b:e],
-                     (plus[3 * b:3 * e], torque[3 * b:3 * e] if ROTATION else torque),
+        gather_block((codes, values, first, second, by_second), (b, first_start[b:e + 1], second_start[b:e + 1]),
+                     near[b:e], (plus[3 * b:3 * e], torque[3 * b:3 * e] if ROTATION else torque),
                      (inverse_mass[b:e], inverse_inertia[b:e] if ROTATION else inverse_inertia), gravity,
                      (acceleration[3 * b:3 * e], spin))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def gather_block(rows, starts, paired, near, sums, inverses, gravity, accelerations):
-    """``gather_accelerations`` of a range of grains: ``rows`` = (codes, values, by_second) of
-    every pair; ``starts`` = (the range's first grain, and its first_start and second_start: one
-    more than its grains); the grains of the range that have some pair (``paired``, increasing);
-    the range's ``near``, ``sums`` (plus, torque), ``inverses`` (1/m, 1/I) and ``accelerations``
-    (linear, angular), views from its first grain.
+def gather_block(rows, starts, near, sums, inverses, gravity, accelerations):
+    """``gather_accelerations`` of a range of grains: ``rows`` = (codes, values, first, second,
+    by_second) of every pair; ``starts`` = (the range's first grain, and its first_start and
+    second_start: one more than its grains); the range's ``near``, ``sums`` (plus, torque),
+    ``inverses`` (1/m, 1/I) and ``accelerations`` (linear, angular), views from its first grain.
 
-    In runs of ``GATHER_GRAINS`` grains, every grain first gets the accelerations of no pair
-    force (``free_fall``), then ``gather_grain`` sums the pairs of those that have some. Testing
-    every grain for pairs instead, a branch taken by a few grains in no pattern, cost most of
-    this pass (at 10⁵ grains, 0.17 pairs per grain). A function of its own: numba's threads
-    cannot take sums kept as tuples in their loop, and one call per block costs nothing."""
+    Every grain first gets the accelerations of no pair force (``free_fall``); then
+    ``gather_grain`` sums the pairs of each grain in a touching pair, found from the range's
+    pairs (as the first grain, then as the second), once per touching pair (it writes the same
+    sums each time). Testing every grain instead, a branch taken by a few grains in no pattern,
+    cost most of this pass (at 10⁵ grains, 0.17 listed pairs per grain). A function of its own:
+    numba's threads cannot take sums kept as tuples in their loop, and one call per block costs
+    nothing."""
+    codes, values, first, second, by_second = rows
     begin, first_start, second_start = starts
     linear, angular = accelerations
-    grains, k = near.shape[0], 0
-    for low in range(0, grains, GATHER_GRAINS):
-        high = min(low + GATHER_GRAINS, grains)
-        free_fall(linear[3 * low:3 * high], angular[3 * low:3 * high] if ROTATION else angular, gravity)
-        while k < paired.shape[0] and paired[k] - begin < high:
-            gather_grain(paired[k] - begin, rows, (first_start, second_start), near, sums, inverses, gravity,
-                         accelerations)
-            k += 1
+    free_fall(linear, angular, gravity)
+    pair_rows, index, grains = (codes, values, by_second), (first_start, second_start), near.shape[0]
+    for p in range(first_start[0], first_start[grains]):
+        if codes[p] == TOUCHING:
+            gather_grain(first[p] - begin, pair_rows, index, near, sums, inverses, gravity, accelerations)
+    for q in range(second_start[0], second_start[grains]):
+        p = by_second[q]
+        if codes[p] == TOUCHING:
+            gather_grain(second[p] - begin, pair_rows, index, near, sums, inverses, gravity, accelerations)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

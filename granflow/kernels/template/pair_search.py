@@ -312,9 +312,8 @@ def carry_history(pairs, kept, found):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def index_pairs(pairs):
     """Fill the ``PairIndex`` of the list's ``counts[0]`` pairs (sorted by first grain): where
-    each grain's pairs as the first grain start, its pairs as the second grain in increasing
-    pair order (a counting sort), and the grains that have some pair. Also called after a
-    checkpoint is restored."""
+    each grain's pairs as the first grain start, and its pairs as the second grain in increasing
+    pair order (a counting sort). Also called after a checkpoint is restored."""
     index, count = pairs.index, pairs.counts[0]
     first_start, second_start, by_second = index.first_start, index.second_start, index.by_second
     grains = first_start.shape[0] - 1
@@ -334,10 +333,3 @@ def index_pairs(pairs):
     for g in range(grains, 0, -1):  # the fill advanced each start to the next grain's: shift back
         second_start[g] = second_start[g - 1]
     second_start[0] = 0
-    paired, paired_start, count = index.paired, index.paired_start, 0
-    for g in range(grains):
-        paired_start[g] = count
-        if first_start[g] < first_start[g + 1] or second_start[g] < second_start[g + 1]:
-            paired[count] = g
-            count += 1
-    paired_start[grains] = count
