@@ -15,8 +15,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     pair on the threads into per-pair rows and then sums them per replica and per grain in pair
     order, so both give the same sums. The per-grain work runs in flat loops that vectorise; only
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
-    a wall history take the branchy path (``wall_contacts``, on one thread, from the list of them,
-    ``list_near``: its sums and the episode log are in grain order). The threaded kernel computes
+    a wall history take the branchy path (``wall_contacts``, on one thread and in grain order: its
+    sums and the episode log; the threaded kernel takes them from its list, ``list_near``). The threaded kernel computes
     the other grains' accelerations as it sums their pairs (``gather_accelerations``), and takes
     ``scratch.near`` and its list as its caller marked them (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
@@ -60,14 +60,16 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
         if SURFACE_FRICTION:  # a grain whose wall history must be released
             mark_wall_histories_between(grains, near, 0, n)
-        scratch.near_counts[0] = list_near(near, scratch.near_grains, 0)
-    blocks = scratch.near_counts.shape[0]
-    for block in range(blocks):  # the near grains, in increasing order
-        listed = block * n // blocks
-        for i in scratch.near_grains[listed:listed + scratch.near_counts[block]]:
-            worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-            if PARALLEL:  # its forces are complete (the others' accelerations are gathered)
-                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
+        for i in range(n):  # (listing them first made the 40-grain step 1.3x slower)
+            if near[i]:
+                worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
+    else:  # the near grains as the pass over the grains listed them, in increasing order
+        blocks = scratch.near_counts.shape[0]
+        for block in range(blocks):
+            listed = block * n // blocks
+            for i in scratch.near_grains[listed:listed + scratch.near_counts[block]]:
+                worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
+                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)  # its forces are complete
     if not PARALLEL:
         accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
         if ROTATION:  # the angular accelerations follow the accelerations
