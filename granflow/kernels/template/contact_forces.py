@@ -60,7 +60,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
         if SURFACE_FRICTION:  # a grain whose wall history must be released
             mark_wall_histories_between(grains, near, 0, n)
-        for i in range(n):  # (listing them first made the 40-grain step 1.3x slower)
+        for i in range(n):  # a few grains in the beds this kernel runs (the threaded one lists them)
             if near[i]:
                 worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
     else:  # the near grains as the pass over the grains listed them, in increasing order
