@@ -16,9 +16,10 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     order, so both give the same sums. The per-grain work runs in flat loops that vectorise; only
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
     a wall history take the branchy path (``wall_contacts``, on one thread and in grain order: its
-    sums and the episode log; the threaded kernel takes them from its list, ``list_near``). The threaded kernel computes
-    the other grains' accelerations as it sums their pairs (``gather_accelerations``), and takes
-    ``scratch.near`` and its list as its caller marked them (``step_grains`` or ``mark_near``)."""
+    sums and the episode log; the threaded kernel takes them from its list, ``list_near``). The
+    threaded kernel computes the other grains' accelerations as it sums their pairs
+    (``gather_accelerations``), and takes ``scratch.near`` and its list as its caller marked them
+    (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
@@ -63,17 +64,16 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         for i in range(n):  # a few grains in the beds this kernel runs (the threaded one lists them)
             if near[i]:
                 worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
+        accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
+        if ROTATION:  # the angular accelerations follow the accelerations
+            angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
     else:  # the near grains as the pass over the grains listed them, in increasing order
         blocks = scratch.near_counts.shape[0]
         for block in range(blocks):
             listed = block * n // blocks
             for i in scratch.near_grains[listed:listed + scratch.near_counts[block]]:
                 worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)  # its forces are complete
-    if not PARALLEL:
-        accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
-        if ROTATION:  # the angular accelerations follow the accelerations
-            angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
+                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)  # forces complete
     out[OUT_WORST] = worst
 
 

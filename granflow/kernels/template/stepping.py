@@ -72,8 +72,7 @@ def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touchi
     each range's ``kick_drift_count`` of its positions, ``kick_drift`` of its rotations, and
     which of its grains may touch a wall (``mark_range``, with the base at ``base_z`` (m), into
     ``scratch.near`` and listed in ``scratch.near_grains``); each range's count of moved elements
-    into ``scratch.moved``. Returns their total (an integer: the
-    same for any split)."""
+    into ``scratch.moved``. Returns their total (an integer: the same for any split)."""
     x, v, v_pred, moved, near = grains.position, grains.velocity, scratch.velocity, scratch.moved, scratch.near
     near_grains, near_counts = scratch.near_grains, scratch.near_counts
     reference, axis_limit2, radius = pairs.reference, constants.axis_limit2, grains.radius
