@@ -10,14 +10,15 @@ ahead-of-time modules hold the single-thread kernel only.
 The threaded kernel is the faster one on one thread too, from a few thousand grains: its passes
 over the grains read and write fewer arrays (no per-grain force sums to zero and combine every
 step). Alternating in one process on the same frictional bed of ``configs/sheikh2015_friction.yaml``
-(``benchmarks/kernel_forms.py``), the single-thread kernel against the threaded one on one thread:
-1.06–1.10× the time at 3000 grains, 1.36× at 5000, 1.43× at 10⁴, 1.77× at 3·10⁴, 2.30× at 10⁵
-(1628 against 709 µs per step; frictionless 2.59×); at 1000 grains 0.39×.
+(``benchmarks/kernel_forms.py``), the single-thread kernel takes 1.0–1.1× the threaded kernel's
+time on one thread at 3000 grains, 1.07–1.36× at 5000, 1.43× at 10⁴, 1.77× at 3·10⁴ and 1.3–2.3×
+at 10⁵ (frictionless 2.6×), but 0.4–0.7× at 1000.
 
 ``auto`` (the default) is every core this process may use (``available_cores``) for a run of
 at least ``THREADED_FROM`` grains, else one thread; a sweep runs each point on one thread, a
 point per core (``granflow.analysis.sweep_run``). The second thread's gain is small on this
-2-core machine below 10⁵ grains and varies with the machine's spells: for tens of seconds its
+2-core machine (1.17–1.31× at 10⁵ grains, the threaded kernel on two threads against one:
+``granflow bench --threads 1,2``), and it varies with the machine's spells: for tens of seconds its
 two virtual cores run even a compute-bound loop 0.9× as fast on two threads as on one, against
 1.65× otherwise (``granflow.core_scaling``, which the benchmarks print beside their figures).
 """
