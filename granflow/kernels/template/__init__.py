@@ -5,13 +5,13 @@ shared geometry of ``granflow.kernels.contact_geometry``, compiled by numba) and
 the order of ``FRAGMENTS``, into one generated module per combination of laws:
 
 - ``pair_search.py``: the cell-list build of the Verlet pair list and its rebuild test;
-- ``friction.py``: friction at the side wall and the base, the dissipation split, the release
-  of the histories of contacts that ended and the angular accelerations (compiled out of kernels
-  without sub-models);
+- ``friction.py``: friction at the side wall and the base, the dissipation split and the release
+  of the histories of contacts that ended (compiled out of kernels without sub-models);
 - ``contact_forces.py``: one force evaluation (pairs, side wall, base, gravity, torques) with the
   grain–base episode log and the per-replica accumulators;
 - ``pair_rows.py``: the threaded kernel's pairs: evaluated at once into per-pair rows, then
-  summed per replica and, into the accelerations, per grain in pair order;
+  summed per replica and, into the accelerations, per grain in pair order; and the free-fall and
+  per-grain accelerations both kernels take;
 - ``stepping.py``: the entry points: ``evaluate`` (one force evaluation) and the fused step
   loops ``run_verlet`` and ``run_gear``.
 

@@ -17,9 +17,12 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
     a wall history take the branchy path (``wall_contacts``, on one thread and in grain order: its
     sums and the episode log; the threaded kernel takes them from its list, ``list_near``). The
-    threaded kernel computes the other grains' accelerations as it sums their pairs
-    (``gather_accelerations``), and takes ``scratch.near`` and its list as its caller marked them
-    (``step_grains`` or ``mark_near``)."""
+    single-thread kernel gives every grain its free-fall accelerations (``free_fall``) and then
+    computes those of the grains it marked, near a wall or in a touching pair (its per-grain sums
+    stay zero for the others, whose accelerations those of empty sums are). The threaded kernel
+    computes the other grains' accelerations as it sums their pairs (``gather_accelerations``),
+    and takes ``scratch.near`` and its list as its caller marked them (``step_grains`` or
+    ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
@@ -36,6 +39,9 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         worst = account_pairs(pairs, replica, per_replica, scratch.pair_code, scratch.pair_values, out)
         gather_accelerations(pairs, scratch, grains, constants.gravity, acceleration)
     else:
+        mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
+        if SURFACE_FRICTION:  # a grain whose wall history must be released
+            mark_wall_histories_between(grains, near, 0, n)
         table, tangential, rolling = laws.grain_grain, laws.grain_grain_sliders[0], laws.grain_grain_sliders[1]
         for p in range(pair_count):
             code, force, ti, tj, scalars = pair_contact(p, grains, v, constants, first, second, pairs.history,
@@ -52,21 +58,19 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
                 for k in range(3):
                     plus[3 * i + k] += force[k]
                     minus[3 * j + k] += force[k]
+                near[i], near[j] = True, True  # forces to sum: the pass below takes it
     for r in range(per_replica.shape[0]):  # grain–grain normal damping: what the pairs dissipated but by friction
         per_replica[r, POWER_SPLIT] = per_replica[r, POWER] - per_replica[r, POWER_SPLIT + 1] \
             - per_replica[r, POWER_SPLIT + 2]
-    if not PARALLEL:
-        for e in range(3 * n):  # plus becomes the total force (N)
-            plus[e] = 0.0 + (plus[e] - minus[e])
-        mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
-        if SURFACE_FRICTION:  # a grain whose wall history must be released
-            mark_wall_histories_between(grains, near, 0, n)
-        for i in range(n):  # a few grains in the beds this kernel runs (the threaded one lists them)
+    if not PARALLEL:  # free fall for all, then the few grains with forces or near a wall (in increasing order)
+        free_fall(acceleration[:spin], acceleration[spin:], constants.gravity)
+        for i in range(n):  # the threaded kernel lists them instead
             if near[i]:
+                for k in range(3):  # plus becomes the pair force (N), minus is zeroed
+                    plus[3 * i + k] = 0.0 + (plus[3 * i + k] - minus[3 * i + k])
+                    minus[3 * i + k] = 0.0
                 worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-        accelerations(acceleration, plus, minus, grains.inverse_mass, constants.gravity)
-        if ROTATION:  # the angular accelerations follow the accelerations
-            angular_accelerations(acceleration[spin:], torque, grains.inverse_inertia)
+                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
     else:  # the near grains as the pass over the grains listed them, in increasing order
         blocks = scratch.near_counts.shape[0]
         for block in range(blocks):
@@ -149,18 +153,6 @@ def account_pair(per_replica, r, code, scalars, worst, out, i, j):
     else:
         account_friction(per_replica, r, 0, (tangential, rolling), 0.0)
     return worst
-
-
-@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def accelerations(acceleration, plus, minus, inverse_mass, gravity):
-    """The accelerations (m/s², flat 3N) from the force sums ``plus`` (N) and 1/m (1/kg), with
-    gravity (m/s², down); ``plus`` and ``minus`` are zeroed for the next force evaluation."""
-    for i in range(inverse_mass.shape[0]):
-        for k in range(3):
-            acceleration[3 * i + k] = plus[3 * i + k] * inverse_mass[i]
-            plus[3 * i + k] = 0.0
-            minus[3 * i + k] = 0.0
-        acceleration[3 * i + 2] -= gravity
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

@@ -39,18 +39,6 @@ def account_friction(per_replica, r, kind, losses, energy):
     per_replica[r, ELASTIC] += energy
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def angular_accelerations(angular, torque, inverse_inertia):
-    """τ/I (rad/s², flat 3N) into ``angular`` from the torque sums (N m, flat 3N), which are
-    zeroed for the next force evaluation, and 1/I (1/(kg m²), (N,)). Not inlined: LLVM
-    vectorises this loop on its own, not inside the inlined force evaluation (0.4 µs of a
-    40-grain step)."""
-    for i in range(inverse_inertia.shape[0]):
-        for k in range(3):
-            angular[3 * i + k] = torque[3 * i + k] * inverse_inertia[i]
-            torque[3 * i + k] = 0.0
-
-
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def release(history, held, row, per_replica, r, kind, dt):
     """A contact of pair type ``kind`` that does not touch: ``unhold`` its history row; the

@@ -44,8 +44,7 @@ def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
     adds them, for any number of threads (``PairIndex``). A grain that may touch a wall
     (``scratch.near``) gets them in ``scratch.plus`` and ``scratch.torque`` for its wall
     contacts; the others get their accelerations (m/s², rad/s², flat as ``Grains.position``)
-    into ``acceleration`` at once, as ``accelerations`` and ``angular_accelerations`` compute
-    them (``gather_block``)."""
+    into ``acceleration`` at once, as ``grain_accelerations`` computes them (``gather_block``)."""
     codes, values, near, plus, torque = scratch.pair_code, scratch.pair_values, scratch.near, scratch.plus, scratch.torque
     first, second = pairs.first, pairs.second  # arrays: numba's threads cannot take the records
     first_start, second_start, by_second = pairs.index
@@ -91,10 +90,11 @@ def gather_block(rows, starts, near, sums, inverses, gravity, accelerations):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def free_fall(linear, angular, gravity):
-    """The accelerations of grains without pair forces (m/s², rad/s²; views from a grain's first
-    element, so that the loops start at 0 and vectorise), as ``gather_grain`` computes them from
-    empty sums: (0.0 + (0.0 − 0.0)) / m = +0.0 and 0.0 / I = +0.0 for any finite 1/m and 1/I,
-    but gravity (m/s², down)."""
+    """The accelerations of grains without forces (m/s², rad/s²; views from a grain's first
+    element, so that the loops start at 0 and vectorise), as ``gather_grain`` and
+    ``grain_accelerations`` compute them from empty sums: (0.0 + (0.0 − 0.0)) / m = +0.0 and
+    0.0 / I = +0.0 for any finite 1/m and 1/I, but gravity (m/s², down). Both kernels start
+    every force evaluation's accelerations with it."""
     for g in range(linear.shape[0] // 3):
         linear[3 * g] = 0.0
         linear[3 * g + 1] = 0.0
@@ -141,7 +141,7 @@ def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def grain_accelerations(i, acceleration, plus, torque, grains, gravity):
     """Grain i's accelerations (m/s², rad/s²) from its force and torque sums (N, N m), which are
-    zeroed: ``accelerations`` and ``angular_accelerations`` of one grain."""
+    zeroed: F/m with gravity (m/s², down) and τ/I."""
     spin_at = 3 * grains.radius.shape[0]
     for k in range(3):
         acceleration[3 * i + k] = plus[3 * i + k] * grains.inverse_mass[i]
