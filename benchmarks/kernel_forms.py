@@ -4,11 +4,12 @@ usage: python3 benchmarks/kernel_forms.py [SIZES] [ROUNDS] [CONFIG]
        (default 1e3,3e3,5e3,1e4,3e4,1e5 grains, 8 rounds, configs/sheikh2015_friction.yaml)
 
 For each size, two beds of ``granflow bench``'s kind (CONFIG widened to the size at the paper's
-loading) are made from the same seed, one on each kernel form (``granflow.kernels.threads``:
-which one a run takes), and settled for the same 10,000 steps; then blocks of about 0.3 s of
-steps alternate between them ROUNDS times in this one process (numba held at one thread), so a
-slower spell of the machine hits both. Prints the medians and bests and the ratio of the medians:
-above 1, the threaded kernel is the faster on one thread (``THREADED_KERNEL_FROM`` is set from it).
+loading) are made from the same seed, one on each kernel (``run.threads`` 1 and 2: the
+single-thread kernel and the threaded one, ``granflow.kernels.threads``), and settled for the same
+10,000 steps; then blocks of about 0.3 s of steps alternate between them ROUNDS times in this one
+process, numba held at one thread, so a slower spell of the machine hits both. Prints the medians
+and bests and the ratio of the medians: above 1, the threaded kernel would be the faster one-thread
+kernel.
 """
 import statistics
 import sys
@@ -17,7 +18,6 @@ from pathlib import Path
 import numba
 
 from granflow.benchmark import bed_simulation, step_cost
-from granflow.kernels import threads as kernel_threads
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "sheikh2015_friction.yaml"
 SETTLE = 10_000
@@ -25,12 +25,12 @@ SETTLE = 10_000
 
 
 def beds(config, grains):
-    """{form: settled bed} of ``grains`` grains for the two kernel forms, one thread each."""
+    """{kernel: settled bed} of ``grains`` grains for the two kernels, with numba on one thread."""
     made = {}
-    for form, bound in (("single-thread kernel", 10**12), ("threaded kernel, 1 thread", 0)):
-        kernel_threads.THREADED_KERNEL_FROM = bound  # which kernel the bed's stepper takes
-        made[form] = bed_simulation(config, grains, ["run.settle=0", "run.threads=1"])
+    for form, threads in (("single-thread kernel", 1), ("threaded kernel, 1 thread", 2)):
+        made[form] = bed_simulation(config, grains, ["run.settle=0", f"run.threads={threads}"])
         step_cost(made[form], 20, 1)  # compiles (or loads) the kernel, starts the integrator
+    made["threaded kernel, 1 thread"].stepper.threads = 1  # it no longer sets numba's count, held here at one
     numba.set_num_threads(1)
     for bed in made.values():
         bed.advance(SETTLE)
@@ -48,11 +48,9 @@ def main():
         print(f"kernel_forms.py: usage: kernel_forms.py [SIZES >= 2, comma-separated] [ROUNDS >= 1] [CONFIG file], "
               f"got {sys.argv[1:]}", file=sys.stderr)
         sys.exit(2)
-    default = kernel_threads.THREADED_KERNEL_FROM
-    print(f"{config.name}; a run takes the threaded kernel on one thread from {default} grains")
+    print(config.name)
     for grains in sizes:
         made = beds(config, grains)
-        kernel_threads.THREADED_KERNEL_FROM = default
         steps = max(20, int(0.3 / step_cost(made["single-thread kernel"], 20, 1, started=True)))
         costs = {form: [] for form in made}
         for _ in range(rounds):

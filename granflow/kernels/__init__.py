@@ -31,22 +31,21 @@ def make_stepper(simulation):
 
 
 def _compiled_stepper(simulation):
-    """The compiled stepper: the single-thread kernel from the ahead-of-time module when one was
-    built for these laws (no numba import), else numba's JIT kernel, from which the ahead-of-time
-    module is then built (unless ``$GRANFLOW_AHEAD_OF_TIME`` is 0); on several threads
-    (``run.threads``) or for a large bed, the threaded JIT kernel (``uses_threaded_kernel``)."""
+    """The compiled stepper: on one thread, the ahead-of-time module when one was built for
+    these laws (no numba import), else numba's JIT kernel, from which the ahead-of-time module
+    is then built (unless ``$GRANFLOW_AHEAD_OF_TIME`` is 0); on several (``run.threads``), the
+    threaded JIT kernel."""
     from granflow.kernels import ahead_of_time
     from granflow.kernels.numba_backend import NumbaStepper, kernel_source, kernel_variants, load_kernels
-    from granflow.kernels.threads import resolve_threads, uses_threaded_kernel
+    from granflow.kernels.threads import resolve_threads
 
     threads = resolve_threads(simulation.config.run.threads, simulation.state.count)
-    threaded = uses_threaded_kernel(threads, simulation.state.count)
     law_classes, frictions, cell = kernel_variants(simulation.config)
-    source, digest = kernel_source(law_classes, frictions, cell, parallel=threaded)
+    source, digest = kernel_source(law_classes, frictions, cell, parallel=threads > 1)
     key = simulation.integrator.kernel
-    compiled = None if threaded else ahead_of_time.load(digest, key)
+    compiled = ahead_of_time.load(digest, key) if threads == 1 else None
     if compiled is not None:
-        stepper = NumbaStepper(simulation, compiled, threads, threaded)
+        stepper = NumbaStepper(simulation, compiled, threads)
         try:
             stepper.warm_up()
             return "numba", stepper
@@ -56,7 +55,7 @@ def _compiled_stepper(simulation):
 
     try:
         kernels = load_kernels(source, digest)
-        stepper = NumbaStepper(simulation, kernels, threads, threaded)
+        stepper = NumbaStepper(simulation, kernels, threads)
         stepper.warm_up()
     except NumbaError as exc:
         models = {model.name for variants in frictions for friction in variants
@@ -69,6 +68,6 @@ def _compiled_stepper(simulation):
         from granflow.kernels.numpy_stepper import NumpyStepper
 
         return "numpy", NumpyStepper(simulation)
-    if compiled is None and not threaded and ahead_of_time.builds_enabled():
+    if compiled is None and threads == 1 and ahead_of_time.builds_enabled():
         ahead_of_time.build_once(kernels, digest, key)
     return "numba", stepper

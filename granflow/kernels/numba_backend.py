@@ -122,14 +122,12 @@ class NumbaStepper:
     measures_dissipation = True
     writes_output = True
 
-    def __init__(self, simulation, kernels, threads=1, threaded=False):
+    def __init__(self, simulation, kernels, threads=1):
         s = simulation
         self.simulation = s
         self.kernels = kernels
         self.threads = threads
-        """Threads of the kernel (``granflow.kernels.threads``)."""
-        self.threaded = threaded
-        """Whether ``kernels`` is the threaded kernel (``uses_threaded_kernel``), on any number of threads."""
+        """Threads of the kernel (``granflow.kernels.threads``); more than one: the threaded kernel."""
         config, n, replicas = s.config, s.state.count, s.replicas
         tables = [config.pair_models[pair].contacts if pair in config.pair_types else () for _, pair in PAIR_TYPES]
         self.laws = Laws(*(law_table(table) if table else np.zeros((1, 0)) for table in tables),
@@ -150,14 +148,14 @@ class NumbaStepper:
                              inverse_inertia, *(np.zeros((rows, width)) for rows, width in zip(slots, columns[1:])),
                              *(np.zeros(rows, dtype=np.uint8) for rows in slots))
         capacity = pair_capacity(n, float(state.radius.min()), cutoff, config.run.max_overlap)
-        blocks = BLOCKS_PER_THREAD * threads if threaded else 1
+        blocks = BLOCKS_PER_THREAD * threads if threads > 1 else 1
         cells = cell_list(n, replicas, capacity, blocks)
         kept = capacity if columns[0] else 0  # the previous pairs are kept only for their histories
         previous = PreviousPairs(np.empty(kept, dtype=np.int64), np.empty(kept, dtype=np.int64),
                                  np.zeros((kept, columns[0])), np.zeros(kept, dtype=np.uint8))
-        rows = capacity if threaded else 0  # the threaded kernel's per-pair rows and their index
+        threaded = capacity if threads > 1 else 0  # the threaded kernel's per-pair rows and their index
         index = PairIndex(np.zeros(n + 1 if threaded else 0, dtype=np.int64),
-                          np.zeros(n + 1 if threaded else 0, dtype=np.int64), np.zeros(rows, dtype=np.int64))
+                          np.zeros(n + 1 if threaded else 0, dtype=np.int64), np.zeros(threaded, dtype=np.int64))
         self.pairs = PairList(first=np.empty(capacity, dtype=np.int64), second=np.empty(capacity, dtype=np.int64),
                               counts=np.array([-1, 0], dtype=np.int64), reference=np.zeros(3 * n), cells=cells,
                               history=np.zeros((capacity, columns[0])), held=np.zeros(capacity, dtype=np.uint8),
@@ -168,7 +166,7 @@ class NumbaStepper:
         width = len(self.grains.position)
         self.scratch = Scratch(np.empty(width), np.empty(width), np.zeros(3 * n), np.zeros(3 * n),
                                np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0),
-                               np.zeros(rows, dtype=np.uint8), np.zeros((rows, PAIR_VALUES)),
+                               np.zeros(threaded, dtype=np.uint8), np.zeros((threaded, PAIR_VALUES)),
                                *(np.zeros(size if threaded else 0, dtype=np.int64) for size in (blocks, n, blocks)))
         # plus, minus and torque: zero between calls
         z_b, u_b, _ = s.driver.motion(0.0)
@@ -253,9 +251,8 @@ class NumbaStepper:
                    self.simulation.base_log.buffers, self.scratch)
 
     def _use_threads(self):
-        """Give the threaded kernel its threads, one included (numba's count is per calling
-        thread, and is every core unless set)."""
-        if self.threaded:
+        """Give the threaded kernel its threads (numba's count is per calling thread)."""
+        if self.threads > 1:
             import numba
 
             numba.set_num_threads(self.threads)
@@ -287,7 +284,7 @@ class NumbaStepper:
             held[:] = saved.any(axis=1)
         self.pairs.reference[:] = state["reference"]
         self.pairs.counts[:] = state["counts"]
-        if self.threaded and self.pairs.counts[0] >= 0:  # the index is not checkpointed: it follows the pairs
+        if self.threads > 1 and self.pairs.counts[0] >= 0:  # the index is not checkpointed: it follows the pairs
             self.kernels.index_pairs(self.pairs)
         self.totals.out[:] = state["out"]
         self.totals.per_replica[:] = state["per_replica"]

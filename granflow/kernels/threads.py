@@ -1,26 +1,28 @@
-"""How many threads a run's compiled kernel uses (``run.threads``), and which kernel.
+"""How many threads a run's compiled kernel uses (``run.threads``).
 
-A number is taken as given. The threaded kernel (``granflow.kernels.kernel_header``'s
-``PARALLEL``) runs every run on more than one thread, and every run of at least
-``THREADED_KERNEL_FROM`` grains (all replicas together) on any number, one included. Its results
-are the single-thread kernel's, bit for bit, for any thread count: every sum takes its terms in
-the same order (per-pair rows summed per grain in pair order). It is numba's JIT kernel; the
-ahead-of-time modules hold the single-thread kernel only.
-
-The threaded kernel is the faster one on one thread too, from a few thousand grains: its passes
-over the grains read and write fewer arrays (no per-grain force sums to zero and combine every
-step). Alternating in one process on the same frictional bed of ``configs/sheikh2015_friction.yaml``
-(``benchmarks/kernel_forms.py``), the single-thread kernel takes 1.0–1.1× the threaded kernel's
-time on one thread at 3000 grains, 1.07–1.36× at 5000, 1.43× at 10⁴, 1.77× at 3·10⁴ and 1.3–2.3×
-at 10⁵ (frictionless 2.6×), but 0.4–0.7× at 1000.
+A number is taken as given. More than one thread runs the threaded kernel
+(``granflow.kernels.kernel_header``'s ``PARALLEL``), whose results are the single-thread
+kernel's, bit for bit, for any thread count: every sum takes its terms in the same order
+(per-pair rows summed per grain in pair order). It is numba's JIT kernel; the ahead-of-time
+modules hold the single-thread kernel only.
 
 ``auto`` (the default) is every core this process may use (``available_cores``) for a run of
-at least ``THREADED_FROM`` grains, else one thread; a sweep runs each point on one thread, a
-point per core (``granflow.analysis.sweep_run``). The second thread's gain is small on this
-2-core machine (1.17–1.31× at 10⁵ grains, the threaded kernel on two threads against one:
-``granflow bench --threads 1,2``), and it varies with the machine's spells: for tens of seconds its
-two virtual cores run even a compute-bound loop 0.9× as fast on two threads as on one, against
-1.65× otherwise (``granflow.core_scaling``, which the benchmarks print beside their figures).
+at least ``THREADED_FROM`` grains (all replicas together), else one thread; a sweep runs each
+point on one thread, a point per core (``granflow.analysis.sweep_run``). On this 2-core machine
+(``granflow bench --threads 1,2``, the frictional bed of ``configs/sheikh2015_friction.yaml``):
+10⁵ grains take 0.87–1.18 ms per step on two threads against 1.36–1.88 ms on one (1.5–1.6×);
+at 10⁴ grains the gain is within the machine's spread (62–68 against 84 µs, but slower in some
+processes), and below it the single-thread kernel is faster (3000 grains: 26 against 22 µs).
+Those spreads are the machine's: for spells of tens of seconds its two virtual cores run even a
+compute-bound loop 0.9× as fast on two threads as on one, against 1.65× otherwise
+(``granflow.core_scaling``, which the benchmarks print beside their figures).
+
+Those figures set two threads against the single-thread kernel as it was before it stopped
+combining and zeroing every grain's force sums each step: it was then 1.4–2.3× slower than the
+threaded kernel on one thread from 10⁴ grains, so much of the gain was the kernel, not the
+second thread. Since then it is the faster one-thread kernel at every size measured
+(``benchmarks/kernel_forms.py``: 0.72× the threaded kernel's time on one thread at 3000 grains,
+0.88–0.92× at 10⁴ and 10⁵), and one-thread runs keep it.
 """
 import os
 
@@ -36,16 +38,7 @@ def available_cores():
 
 
 THREADED_FROM = 50_000
-"""Grains from which ``auto`` runs on every core (module docstring)."""
-
-THREADED_KERNEL_FROM = 5000
-"""Grains from which a run on one thread takes the threaded kernel too (module docstring)."""
-
-
-def uses_threaded_kernel(threads, grains):
-    """Whether a run of ``grains`` grains (all replicas) on ``threads`` threads takes the
-    threaded kernel."""
-    return threads > 1 or grains >= THREADED_KERNEL_FROM
+"""Grains from which ``auto`` runs the threaded kernel (module docstring)."""
 
 
 def resolve_threads(setting, grains):

@@ -1,6 +1,6 @@
 """run.threads: the threaded kernel gives the single-thread kernel's results bit for bit, for any
 thread count (every sum in pair order), with contact histories carried through a checkpoint;
-the thread-count and kernel rules and their bad input."""
+the thread-count rules and their bad input."""
 import numpy as np
 import pytest
 
@@ -8,9 +8,7 @@ from granflow.benchmark import bed_simulation
 from granflow.config import load_config
 from granflow.errors import ConfigError
 from granflow.io.layout import run_identity
-from granflow.kernels import threads as kernel_threads
-from granflow.kernels.threads import (THREADED_FROM, THREADED_KERNEL_FROM, available_cores, resolve_threads,
-                                      uses_threaded_kernel)
+from granflow.kernels.threads import THREADED_FROM, available_cores, resolve_threads
 from granflow.simulation import Simulation
 from tests.conftest import CONFIGS
 
@@ -63,19 +61,6 @@ def test_two_threads_give_one_thread_s_run_bit_for_bit_through_a_checkpoint():
         np.testing.assert_array_equal(a, b)
 
 
-def test_a_large_bed_on_one_thread_takes_the_threaded_kernel_on_one_thread_with_the_same_results(monkeypatch):
-    """From ``THREADED_KERNEL_FROM`` grains a one-thread run takes the threaded kernel (faster
-    there), on one of numba's threads; here the bound is lowered to this 600-grain bed."""
-    single = advanced(FRICTION, 1, 700)
-    monkeypatch.setattr(kernel_threads, "THREADED_KERNEL_FROM", 600)
-    threaded = advanced(FRICTION, 1, 700)
-    assert not single.stepper.threaded and threaded.stepper.threaded and threaded.stepper.threads == 1
-    assert numba.get_num_threads() == 1  # the stepper gave its kernel one thread
-    assert single.stepper.neighbour_builds > 1 and np.count_nonzero(single.stepper.pairs.history) > 0
-    for a, b in zip(outcome(single), outcome(threaded)):
-        np.testing.assert_array_equal(a, b)
-
-
 def test_the_gear_integrator_on_two_threads_is_one_thread_s_bit_for_bit():
     """Gear's force evaluation marks the grains near a wall itself (Verlet's pass over the
     grains does it on the threads)."""
@@ -89,16 +74,11 @@ def test_the_gear_integrator_on_two_threads_is_one_thread_s_bit_for_bit():
 @pytest.mark.validation
 @pytest.mark.parametrize("config, radius_ratio", [(CONFIGS / "sheikh2015.yaml", None), (FRICTION, None),
                                                   (FRICTION, 2.0)], ids=["frictionless", "friction", "friction-species"])
-def test_a_10000_grain_bed_is_the_same_on_1_2_and_all_threads(config, radius_ratio, monkeypatch):
+def test_a_10000_grain_bed_is_the_same_on_1_2_and_all_threads(config, radius_ratio):
     """The issue's acceptance: positions after 2,000 steps on a 10^4-grain bed (and two species
-    of radii 1 : 2 in equal volumes), on the single-thread kernel and on the threaded one on 1,
-    2 and all threads."""
-    with monkeypatch.context() as patch:
-        patch.setattr(kernel_threads, "THREADED_KERNEL_FROM", 10**9)
-        runs = [advanced(config, 1, 2000, grains=10_000, radius_ratio=radius_ratio)]
-    runs += [advanced(config, threads, 2000, grains=10_000, radius_ratio=radius_ratio)
-             for threads in (1, 2, available_cores())]
-    assert not runs[0].stepper.threaded and all(run.stepper.threaded for run in runs[1:])
+    of radii 1 : 2 in equal volumes)."""
+    runs = [advanced(config, threads, 2000, grains=10_000, radius_ratio=radius_ratio)
+            for threads in (1, 2, available_cores())]
     for run in runs[1:]:
         for a, b in zip(outcome(runs[0]), outcome(run)):
             np.testing.assert_array_equal(a, b)
@@ -121,11 +101,6 @@ def test_a_periodic_box_with_a_lid_moving_with_the_base_is_the_same_on_2_threads
         np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(runs[0].lid_work, runs[1].lid_work)
     np.testing.assert_array_equal(runs[0].stepper.grains.lid_history, runs[1].stepper.grains.lid_history)
-
-
-def test_the_threaded_kernel_runs_several_threads_and_large_beds_on_one():
-    assert uses_threaded_kernel(2, 40) and uses_threaded_kernel(1, THREADED_KERNEL_FROM)
-    assert not uses_threaded_kernel(1, THREADED_KERNEL_FROM - 1)
 
 
 def test_auto_is_every_core_for_a_large_bed_and_one_thread_below():
