@@ -18,8 +18,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     a wall history take the branchy path (``wall_contacts``, on one thread and in grain order: its
     sums and the episode log; the threaded kernel takes them from its list, ``list_near``). The
     single-thread kernel gives every grain its free-fall accelerations (``free_fall``) and then
-    computes those of the grains it marked, near a wall or in a touching pair (its per-grain sums
-    stay zero for the others, whose accelerations those of empty sums are). The threaded kernel
+    computes those of the grains it marked, near a wall or in a touching pair (the others' sums
+    stay zero, and free fall is exactly what zero sums give). The threaded kernel
     computes the other grains' accelerations as it sums their pairs (``gather_accelerations``),
     and takes ``scratch.near`` and its list as its caller marked them (``step_grains`` or
     ``mark_near``)."""
