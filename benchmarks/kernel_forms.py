@@ -18,6 +18,8 @@ from pathlib import Path
 import numba
 
 from granflow.benchmark import bed_simulation, step_cost
+from granflow.cli import closed_pipe_status
+from granflow.errors import InputError
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "sheikh2015_friction.yaml"
 SETTLE = 10_000
@@ -50,7 +52,11 @@ def main():
         sys.exit(2)
     print(config.name)
     for grains in sizes:
-        made = beds(config, grains)
+        try:
+            made = beds(config, grains)
+        except InputError as exc:  # a config the benchmark cannot widen, or not a valid one
+            print(f"kernel_forms.py: {exc}", file=sys.stderr)
+            sys.exit(2)
         steps = max(20, int(0.3 / step_cost(made["single-thread kernel"], 20, 1, started=True)))
         costs = {form: [] for form in made}
         for _ in range(rounds):
@@ -63,4 +69,7 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except BrokenPipeError:  # the reader closed the pipe (`... | head -3`): end quietly
+        sys.exit(closed_pipe_status())

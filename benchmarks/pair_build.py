@@ -14,6 +14,7 @@ from pathlib import Path
 import numba
 
 from granflow.benchmark import bed_simulation, step_cost
+from granflow.cli import closed_pipe_status
 from granflow.kernels.numba_backend import kernel_source, kernel_variants, load_kernels
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "sheikh2015_friction.yaml"
@@ -65,4 +66,7 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except BrokenPipeError:  # the reader closed the pipe (`... | head -3`): end quietly
+        sys.exit(closed_pipe_status())

@@ -71,9 +71,16 @@ def main(argv=None):
         print("granflow: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:  # the reader closed the pipe (`granflow validate ... | head`): end quietly, as Unix tools
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())  # so that the interpreter's final flush does not fail again
-        return 141  # 128 + SIGPIPE, the status of a Unix tool the pipe ended
+        return closed_pipe_status()
+
+
+def closed_pipe_status():
+    """After a ``BrokenPipeError`` on stdout: send what is left of stdout to /dev/null (so that
+    the interpreter's final flush does not fail again) and return 141 (128 + SIGPIPE), the
+    status of a Unix tool whose pipe was closed."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return 141
 
 
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):

@@ -89,9 +89,10 @@ Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pa
                                  "near_grains near_counts")
 """Per-call work space: a velocity and an acceleration (flat as ``Grains.position``; Verlet's
 predicted velocity, Gear's velocity and acceleration), the per-grain pair-force sums ``plus``
-and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,), the
-torque sums (flat 3N, zero between force evaluations; empty without rotation), and the
-threaded kernel's per-pair results: what each pair found (capacity,) uint8 and its forces,
+and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,; the
+single-thread kernel also sets it for the grains of touching pairs, whose accelerations it
+computes), the torque sums (flat 3N, zero between force evaluations; empty without rotation),
+and the threaded kernel's per-pair results: what each pair found (capacity,) uint8 and its forces,
 torques and sums (capacity, 15) (the template's ``pair_contact``; empty in the single-thread
 kernel), the count of positions moved too far per block of them (blocks,) int64 (one block in
 the single-thread kernel, a few per thread in the threaded one), and the near grains of each

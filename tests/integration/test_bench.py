@@ -1,7 +1,11 @@
 """granflow bench prints a table of step costs (its figures are not checked: timing is noisy)."""
+import subprocess
+import sys
+
 import pytest
 
 from granflow.cli import main
+from tests.conftest import CONFIGS
 
 pytest.importorskip("numba")
 
@@ -73,3 +77,14 @@ def test_bench_rejects_a_bed_of_several_species(capsys, extra):
 def test_bench_rejects_a_radius_ratio_below_one(capsys):
     assert main(["bench", "--radius-ratio", "0.5"]) == 2
     assert "--radius-ratio: must be a number >= 1" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["0"], "kernel_forms.py: usage: kernel_forms.py [SIZES >= 2"),
+    (["1e3", "2", "configs/granular_gas.yaml"], "kernel_forms.py: --config: configs/granular_gas.yaml has a box cell"),
+    (["1e3", "2", "README.md"], "kernel_forms.py: README.md: line 6"),
+])
+def test_the_kernel_forms_benchmark_refuses_bad_input_in_one_line(arguments, message):
+    result = subprocess.run([sys.executable, "benchmarks/kernel_forms.py", *arguments], cwd=CONFIGS.parent,
+                            capture_output=True, text=True)
+    assert result.returncode == 2 and result.stderr.startswith(message) and len(result.stderr.splitlines()) == 1
