@@ -16,13 +16,13 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     order, so both give the same sums. The per-grain work runs in flat loops that vectorise; only
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
     a wall history take the branchy path (``wall_contacts``, on one thread and in grain order: its
-    sums and the episode log; the threaded kernel takes them from its list, ``list_near``). The
-    single-thread kernel gives every grain its free-fall accelerations (``free_fall``) and then
-    computes those of the grains it marked, near a wall or in a touching pair (the others' sums
-    stay zero, and free fall is exactly what zero sums give). The threaded kernel
-    computes the other grains' accelerations as it sums their pairs (``gather_accelerations``),
-    and takes ``scratch.near`` and its list as its caller marked them (``step_grains`` or
-    ``mark_near``)."""
+    sums and the episode log), visited as ``list_near`` listed them in ``scratch.near_grains``.
+    The single-thread kernel gives every grain its free-fall accelerations (``free_fall``), then
+    lists, as one block, and computes those of the grains it marked, near a wall or in a touching
+    pair (the others' sums stay zero, and free fall is exactly what zero sums give). The threaded
+    kernel computes the other grains' accelerations as it sums their pairs
+    (``gather_accelerations``), and takes ``scratch.near`` and its lists per block as its caller
+    marked them (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
@@ -62,22 +62,19 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     for r in range(per_replica.shape[0]):  # grain–grain normal damping: what the pairs dissipated but by friction
         per_replica[r, POWER_SPLIT] = per_replica[r, POWER] - per_replica[r, POWER_SPLIT + 1] \
             - per_replica[r, POWER_SPLIT + 2]
-    if not PARALLEL:  # free fall for all, then the few grains with forces or near a wall (in increasing order)
+    if not PARALLEL:  # free fall for all, then the few grains with forces or near a wall, listed as one block
         free_fall(acceleration[:spin], acceleration[spin:], constants.gravity)
-        for i in range(n):  # the threaded kernel lists them instead
-            if near[i]:
-                for k in range(3):  # plus becomes the pair force (N), minus is zeroed
+        scratch.near_counts[0] = list_near(near, scratch.near_grains, 0)
+    blocks = scratch.near_counts.shape[0]
+    for block in range(blocks):  # the listed grains in increasing order
+        listed = block * n // blocks
+        for i in scratch.near_grains[listed:listed + scratch.near_counts[block]]:
+            if not PARALLEL:  # plus becomes the pair force (N), minus is zeroed (gather_accelerations wrote plus)
+                for k in range(3):
                     plus[3 * i + k] = 0.0 + (plus[3 * i + k] - minus[3 * i + k])
                     minus[3 * i + k] = 0.0
-                worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
-    else:  # the near grains as the pass over the grains listed them, in increasing order
-        blocks = scratch.near_counts.shape[0]
-        for block in range(blocks):
-            listed = block * n // blocks
-            for i in scratch.near_grains[listed:listed + scratch.near_counts[block]]:
-                worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
-                grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)  # forces complete
+            worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
+            grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
     out[OUT_WORST] = worst
 
 
