@@ -17,9 +17,10 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     grains that may touch a wall (the header's ``mark_near``), are still in a base episode or hold
     a wall history take the branchy path (``wall_contacts``, on one thread and in grain order: its
     sums and the episode log), visited as ``list_near`` listed them in ``scratch.near_grains``.
-    The single-thread kernel gives every grain its free-fall accelerations (``free_fall``), then
-    lists, as one block, and computes those of the grains it marked, near a wall or in a touching
-    pair (the others' sums stay zero, and free fall is exactly what zero sums give). The threaded
+    The single-thread kernel gives free fall (``fall_again``) to the grains that do not have it
+    yet, then lists, as one block, and computes the accelerations of the grains it marked, near a
+    wall or in a touching pair (the others' sums stay zero, and free fall is exactly what zero sums
+    give). The threaded
     kernel computes the other grains' accelerations as it sums their pairs
     (``gather_accelerations``), and takes ``scratch.near`` and its lists per block as its caller
     marked them (``step_grains`` or ``mark_near``)."""
@@ -62,8 +63,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     for r in range(per_replica.shape[0]):  # grain–grain normal damping: what the pairs dissipated but by friction
         per_replica[r, POWER_SPLIT] = per_replica[r, POWER] - per_replica[r, POWER_SPLIT + 1] \
             - per_replica[r, POWER_SPLIT + 2]
-    if not PARALLEL:  # free fall for all, then the few grains with forces or near a wall, listed as one block
-        free_fall(acceleration[:spin], acceleration[spin:], constants.gravity)
+    if not PARALLEL:  # free fall where it is not yet, then the few grains with forces or near a wall, listed
+        fall_again(acceleration, scratch, grains.radius.shape[0], constants.gravity)
         scratch.near_counts[0] = list_near(near, scratch.near_grains, 0)
     blocks = scratch.near_counts.shape[0]
     for block in range(blocks):  # the listed grains in increasing order
@@ -76,6 +77,29 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
             grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
     out[OUT_WORST] = worst
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def first_evaluation(scratch):
+    """Mark the next force evaluation as the first of a kernel call: the single-thread kernel's
+    ``fall_again`` then gives every grain free fall (the acceleration array may be new)."""
+    scratch.near_counts[0] = -1
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def fall_again(acceleration, scratch, n, gravity):
+    """The single-thread kernel's free fall (``free_fall``) of the n grains into ``acceleration``
+    (m/s², rad/s²; flat as ``Grains.position``): of every grain at a call's first evaluation
+    (``first_evaluation``), else of the grains listed at the previous one only. Every other grain
+    has had free fall since, in this array: only the force evaluation writes it within a call, and
+    it writes forces only into the grains it lists."""
+    listed = scratch.near_counts[0]
+    spin = 3 * n
+    if listed < 0:
+        free_fall(acceleration[:spin], acceleration[spin:], gravity)
+        return
+    for i in scratch.near_grains[:listed]:  # (the angular slice is empty without rotation)
+        free_fall(acceleration[3 * i:3 * i + 3], acceleration[spin + 3 * i:spin + 3 * i + 3], gravity)
 
 
 APART, TOUCHING, RELEASED = 0, 1, 2

@@ -8,6 +8,7 @@ def evaluate(t, base_z, base_u, grains, acceleration, laws, constants, pairs, to
     refreshing the pair list as a step would; ``log`` is written to (give a scratch copy to keep
     it unchanged). Returns False when the pair arrays are too small."""
     x = grains.position
+    first_evaluation(scratch)
     if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains,
                          totals.per_replica.shape[0], constants, pairs):
         return False
@@ -110,6 +111,7 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     n = grains.radius.shape[0]
     half = 0.5 * dt
     done = steps
+    first_evaluation(scratch)
     for s in range(steps):
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
         if PARALLEL:  # one pass over the grains, which marks those near a wall too
@@ -144,6 +146,7 @@ def run_gear(steps, motion, grains, gear, laws, constants, pairs, totals, log, s
     replicas = totals.per_replica.shape[0]
     values, m = scaled.shape[0], scaled.shape[1]
     n = grains.radius.shape[0]
+    first_evaluation(scratch)
     for s in range(steps):
         for j in range(values - 1):
             for k in range(j + 1, values):
