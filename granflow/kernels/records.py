@@ -97,7 +97,8 @@ torques and sums (capacity, 15) (the template's ``pair_contact``; empty in the s
 kernel), the count of positions moved too far per block of them (blocks,) int64 (one block in
 the single-thread kernel, a few per thread in the threaded one), and the near grains of each
 block, listed in increasing order from the block's first grain on (N,) int64, with their
-count per block (blocks,) int64 (``list_near``)."""
+count per block (blocks,) int64 (``list_near``; the single-thread kernel's count is −1 before a
+kernel call's first force evaluation: ``first_evaluation``)."""
 
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``Accumulators.out``."""

@@ -20,8 +20,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     The single-thread kernel gives free fall (``fall_again``) to the grains that do not have it
     yet, then lists, as one block, and computes the accelerations of the grains it marked, near a
     wall or in a touching pair (the others' sums stay zero, and free fall is exactly what zero sums
-    give). The threaded
-    kernel computes the other grains' accelerations as it sums their pairs
+    give). The threaded kernel computes the other grains' accelerations as it sums their pairs
     (``gather_accelerations``), and takes ``scratch.near`` and its lists per block as its caller
     marked them (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
@@ -64,7 +63,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         per_replica[r, POWER_SPLIT] = per_replica[r, POWER] - per_replica[r, POWER_SPLIT + 1] \
             - per_replica[r, POWER_SPLIT + 2]
     if not PARALLEL:  # free fall where it is not yet, then the few grains with forces or near a wall, listed
-        fall_again(acceleration, scratch, grains.radius.shape[0], constants.gravity)
+        fall_again(acceleration, scratch, n, constants.gravity)
         scratch.near_counts[0] = list_near(near, scratch.near_grains, 0)
     blocks = scratch.near_counts.shape[0]
     for block in range(blocks):  # the listed grains in increasing order
