@@ -86,7 +86,7 @@ touches the base and its open episode [start (s), grain velocity in (m/s), base 
 (``EPISODE_FIELDS``) and their count (1,)."""
 
 Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values moved "
-                                 "near_grains near_counts")
+                                 "near_grains near_counts forced forced_grains forced_counts")
 """Per-call work space: a velocity and an acceleration (flat as ``Grains.position``; Verlet's
 predicted velocity, Gear's velocity and acceleration), the per-grain pair-force sums ``plus``
 and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,; the
@@ -98,7 +98,10 @@ kernel), the count of positions moved too far per block of them (blocks,) int64 
 the single-thread kernel, a few per thread in the threaded one), and the near grains of each
 block, listed in increasing order from the block's first grain on (N,) int64, with their
 count per block (blocks,) int64 (``list_near``; the single-thread kernel's count is −1 before a
-kernel call's first force evaluation: ``first_evaluation``)."""
+kernel call's first force evaluation: ``first_evaluation``); and in the threaded kernel, the
+grains whose accelerations are not free fall: flags (N,) uint8, listed per block from its first
+grain on as indices from it (N,) int64, and their count per block (blocks,) int64 (−1 before a
+call's first evaluation; ``fall_where_forced``; all empty in the single-thread kernel)."""
 
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``Accumulators.out``."""

@@ -75,14 +75,21 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
                     minus[3 * i + k] = 0.0
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
             grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
+            if PARALLEL:  # in its block's list (fall_where_forced)
+                end = (block + 1) * n // blocks
+                list_forced(i - listed, (scratch.forced[listed:end], scratch.forced_grains[listed:end],
+                                         scratch.forced_counts[block:block + 1]))
     out[OUT_WORST] = worst
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def first_evaluation(scratch):
-    """Mark the next force evaluation as the first of a kernel call: the single-thread kernel's
-    ``fall_again`` then gives every grain free fall (the acceleration array may be new)."""
+    """Mark the next force evaluation as the first of a kernel call: it then gives every grain
+    free fall first (the acceleration array may be new), the single-thread kernel in
+    ``fall_again``, the threaded one in ``fall_where_forced``."""
     scratch.near_counts[0] = -1
+    for block in range(scratch.forced_counts.shape[0]):  # (none in the single-thread kernel)
+        scratch.forced_counts[block] = -1
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

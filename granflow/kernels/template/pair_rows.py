@@ -46,6 +46,7 @@ def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
     contacts; the others get their accelerations (m/s², rad/s², flat as ``Grains.position``)
     into ``acceleration`` at once, as ``grain_accelerations`` computes them (``gather_block``)."""
     codes, values, near, plus, torque = scratch.pair_code, scratch.pair_values, scratch.near, scratch.plus, scratch.torque
+    flags, listed, counts = scratch.forced, scratch.forced_grains, scratch.forced_counts
     first, second = pairs.first, pairs.second  # arrays: numba's threads cannot take the records
     first_start, second_start, by_second = pairs.index
     inverse_mass, inverse_inertia = grains.inverse_mass, grains.inverse_inertia
@@ -57,17 +58,18 @@ def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
         gather_block((codes, values, first, second, by_second), (b, first_start[b:e + 1], second_start[b:e + 1]),
                      near[b:e], (plus[3 * b:3 * e], torque[3 * b:3 * e] if ROTATION else torque),
                      (inverse_mass[b:e], inverse_inertia[b:e] if ROTATION else inverse_inertia), gravity,
-                     (acceleration[3 * b:3 * e], spin))
+                     (acceleration[3 * b:3 * e], spin), (flags[b:e], listed[b:e], counts[block:block + 1]))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def gather_block(rows, starts, near, sums, inverses, gravity, accelerations):
+def gather_block(rows, starts, near, sums, inverses, gravity, accelerations, forced):
     """``gather_accelerations`` of a range of grains: ``rows`` = (codes, values, first, second,
     by_second) of every pair; ``starts`` = (the range's first grain, and its first_start and
     second_start: one more than its grains); the range's ``near``, ``sums`` (plus, torque),
-    ``inverses`` (1/m, 1/I) and ``accelerations`` (linear, angular), views from its first grain.
+    ``inverses`` (1/m, 1/I), ``accelerations`` (linear, angular) and ``forced`` (its grains whose
+    accelerations are not free fall: flags, their list and its count), views from its first grain.
 
-    Every grain first gets the accelerations of no pair force (``free_fall``); then
+    Every grain first has the accelerations of no pair force (``fall_where_forced``); then
     ``gather_grain`` sums the pairs of each grain in a touching pair, found from the range's
     pairs (as the first grain, then as the second), once per touching pair (it writes the same
     sums each time). Testing every grain instead, a branch taken by a few grains in no pattern,
@@ -77,15 +79,50 @@ def gather_block(rows, starts, near, sums, inverses, gravity, accelerations):
     codes, values, first, second, by_second = rows
     begin, first_start, second_start = starts
     linear, angular = accelerations
-    free_fall(linear, angular, gravity)
+    fall_where_forced(linear, angular, forced, gravity)
     pair_rows, index, grains = (codes, values, by_second), (first_start, second_start), near.shape[0]
     for p in range(first_start[0], first_start[grains]):
         if codes[p] == TOUCHING:
-            gather_grain(first[p] - begin, pair_rows, index, near, sums, inverses, gravity, accelerations)
+            g = first[p] - begin
+            if gather_grain(g, pair_rows, index, near, sums, inverses, gravity, accelerations):
+                list_forced(g, forced)
     for q in range(second_start[0], second_start[grains]):
         p = by_second[q]
         if codes[p] == TOUCHING:
-            gather_grain(second[p] - begin, pair_rows, index, near, sums, inverses, gravity, accelerations)
+            g = second[p] - begin
+            if gather_grain(g, pair_rows, index, near, sums, inverses, gravity, accelerations):
+                list_forced(g, forced)
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def fall_where_forced(linear, angular, forced, gravity):
+    """The threaded kernel's free fall (``free_fall``) of a range of grains (views from its first
+    grain): of all of them at a kernel call's first evaluation (their count is −1:
+    ``first_evaluation``), else of those listed in ``forced`` (flags, list, count) at the previous
+    one, whose flags are cleared and list emptied. Every other grain has had free fall since, in
+    this array: within a call only the force evaluation writes it, and it lists the grains whose
+    accelerations it writes (``list_forced``)."""
+    flags, listed, count = forced
+    if count[0] < 0:
+        free_fall(linear, angular, gravity)
+        for g in range(flags.shape[0]):
+            flags[g] = 0
+    else:
+        for g in listed[:count[0]]:  # (the angular slice is empty without rotation)
+            free_fall(linear[3 * g:3 * g + 3], angular[3 * g:3 * g + 3], gravity)
+            flags[g] = 0
+    count[0] = 0
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def list_forced(g, forced):
+    """Grain g of a range (its index from the range's first grain) has accelerations that are not
+    free fall: listed in ``forced`` (flags, list, count; ``fall_where_forced``) once."""
+    flags, listed, count = forced
+    if not flags[g]:
+        flags[g] = 1
+        listed[count[0]] = g
+        count[0] += 1
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -93,8 +130,9 @@ def free_fall(linear, angular, gravity):
     """The accelerations of grains without forces (m/s², rad/s²; views from a grain's first
     element, so that the loops start at 0 and vectorise), as ``gather_grain`` and
     ``grain_accelerations`` compute them from empty sums: (0.0 + (0.0 − 0.0)) / m = +0.0 and
-    0.0 / I = +0.0 for any finite 1/m and 1/I, but gravity (m/s², down). Both kernels start
-    every force evaluation's accelerations with it."""
+    0.0 / I = +0.0 for any finite 1/m and 1/I, but gravity (m/s², down). Both kernels give it
+    to every grain at a kernel call's first force evaluation, later to the grains that had forces
+    at the previous one (``fall_again``, ``fall_where_forced``)."""
     for g in range(linear.shape[0] // 3):
         linear[3 * g] = 0.0
         linear[3 * g + 1] = 0.0
@@ -107,7 +145,7 @@ def free_fall(linear, angular, gravity):
 def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
     """Grain g's pair sums, in ``gather_block``'s views (``rows`` = (codes, values, by_second),
     ``starts`` = (first_start, second_start)): into ``sums`` if it is ``near`` a wall, else as
-    its accelerations."""
+    its accelerations; returns whether it wrote them."""
     codes, values, by_second = rows
     first_start, second_start = starts
     plus, torque = sums
@@ -130,12 +168,13 @@ def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
             plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
             if ROTATION:
                 torque[3 * g + k] = spin[k]
-    else:
-        for k in range(3):
-            linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
-            if ROTATION:
-                angular[3 * g + k] = spin[k] * inverse_inertia[g]
-        linear[3 * g + 2] -= gravity
+        return False
+    for k in range(3):
+        linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
+        if ROTATION:
+            angular[3 * g + k] = spin[k] * inverse_inertia[g]
+    linear[3 * g + 2] -= gravity
+    return True
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
