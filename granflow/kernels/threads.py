@@ -22,7 +22,10 @@ combining and zeroing every grain's force sums each step: it was then 1.4–2.3�
 threaded kernel on one thread from 10⁴ grains, so much of the gain was the kernel, not the
 second thread. Since then it is the faster one-thread kernel at every size measured
 (``benchmarks/kernel_forms.py``: 0.72× the threaded kernel's time on one thread at 3000 grains,
-0.88–0.92× at 10⁴ and 10⁵), and one-thread runs keep it.
+0.88–0.92× at 10⁴ and 10⁵), and one-thread runs keep it. After both kernels stopped writing every
+grain's free fall each step, 10⁵ grains took 0.80–0.86 ms per step on two threads against
+1.07–1.43 ms on one (1.34–1.66×, the higher one-thread figure measured after the two-thread one
+in the same process).
 """
 import os
 
