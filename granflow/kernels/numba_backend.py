@@ -167,6 +167,7 @@ class NumbaStepper:
         self.scratch = Scratch(np.empty(width), np.empty(width), np.zeros(3 * n), np.zeros(3 * n),
                                np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0),
                                np.zeros(threaded, dtype=np.uint8), np.zeros((threaded, PAIR_VALUES)),
+                               np.zeros(threaded, dtype=np.int64), np.zeros(blocks if threaded else 0, dtype=np.int64),
                                *(np.zeros(size, dtype=np.int64) for size in (blocks, n, blocks)),
                                np.zeros(n if threaded else 0, dtype=np.uint8),
                                *(np.zeros(size if threaded else 0, dtype=np.int64) for size in (n, blocks)))

@@ -85,16 +85,18 @@ touches the base and its open episode [start (s), grain velocity in (m/s), base 
 ωx, ωy, ωz (rad/s, zero without rotation) in]; the ended episodes' grains and rows
 (``EPISODE_FIELDS``) and their count (1,)."""
 
-Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values moved "
-                                 "near_grains near_counts forced forced_grains forced_counts")
+Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values contact_pairs "
+                                 "contact_counts moved near_grains near_counts forced forced_grains forced_counts")
 """Per-call work space: a velocity and an acceleration (flat as ``Grains.position``; Verlet's
 predicted velocity, Gear's velocity and acceleration), the per-grain pair-force sums ``plus``
 and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,; the
 single-thread kernel also sets it for the grains of touching pairs, whose accelerations it
 computes), the torque sums (flat 3N, zero between force evaluations; empty without rotation),
 and the threaded kernel's per-pair results: what each pair found (capacity,) uint8 and its forces,
-torques and sums (capacity, 15) (the template's ``pair_contact``; empty in the single-thread
-kernel), the count of positions moved too far per block of them (blocks,) int64 (one block in
+torques and sums (capacity, 15) (the template's ``pair_contact``), and the pairs that touch or
+were released, listed per block of the pair list from its first pair on (capacity,) int64, with
+their count per block (blocks,) int64 (``pair_contacts``; all empty in the single-thread
+kernel); the count of positions moved too far per block of them (blocks,) int64 (one block in
 the single-thread kernel, a few per thread in the threaded one), and the near grains of each
 block, listed in increasing order from the block's first grain on (N,) int64, with their
 count per block (blocks,) int64 (``list_near``; the single-thread kernel's count is −1 before a

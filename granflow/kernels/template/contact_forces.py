@@ -20,9 +20,10 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
     The single-thread kernel gives free fall (``fall_again``) to the grains that do not have it
     yet, then lists, as one block, and computes the accelerations of the grains it marked, near a
     wall or in a touching pair (the others' sums stay zero, and free fall is exactly what zero sums
-    give). The threaded kernel computes the other grains' accelerations as it sums their pairs
-    (``gather_accelerations``), and takes ``scratch.near`` and its lists per block as its caller
-    marked them (``step_grains`` or ``mark_near``)."""
+    give). The threaded kernel lists the grains of touching pairs as it sums the pairs per
+    replica (``account_pairs``), computes their accelerations as it sums their pairs per grain
+    (``gather_accelerations``; the others keep free fall), and takes ``scratch.near`` and its
+    lists per block as its caller marked them (``step_grains`` or ``mark_near``)."""
     x, radius, replica = grains.position, grains.radius, grains.replica
     first, second, pair_count = pairs.first, pairs.second, pairs.counts[0]
     plus, minus, near, torque = scratch.plus, scratch.minus, scratch.near, scratch.torque
@@ -35,8 +36,8 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
         for c in range(per_replica.shape[1]):
             per_replica[r, c] = 0.0
     if PARALLEL:  # every pair at once into per-pair rows, then summed per grain and replica in pair order
-        pair_contacts(grains, v, laws, constants, pairs, scratch.pair_code, scratch.pair_values)
-        worst = account_pairs(pairs, replica, per_replica, scratch.pair_code, scratch.pair_values, out)
+        pair_contacts(grains, v, laws, constants, pairs, scratch, acceleration)
+        worst = account_pairs(pairs, replica, per_replica, scratch, out)
         gather_accelerations(pairs, scratch, grains, constants.gravity, acceleration)
     else:
         mark_near_between(x, radius, log.touching, base_z, constants.walls, near)  # whole arrays: no ranges
@@ -76,9 +77,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             worst = wall_contacts(i, t, base_z, base_u, grains, v, laws, constants, scratch, totals, log, worst)
             grain_accelerations(i, acceleration, plus, torque, grains, constants.gravity)
             if PARALLEL:  # in its block's list (fall_where_forced)
-                end = (block + 1) * n // blocks
-                list_forced(i - listed, (scratch.forced[listed:end], scratch.forced_grains[listed:end],
-                                         scratch.forced_counts[block:block + 1]))
+                list_forced(i, (scratch.forced, scratch.forced_grains, scratch.forced_counts))
     out[OUT_WORST] = worst
 
 

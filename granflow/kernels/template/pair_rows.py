@@ -2,13 +2,44 @@
 
 
 @njit(**THREADED)
-def pair_contacts(grains, v, laws, constants, pairs, codes, values):
-    """``pair_contact`` of every pair of the list at once (threads), into ``codes`` and the
-    ``PAIR_VALUES`` columns of ``values`` (rows of apart pairs are left as they were). The loop
-    takes arrays and flat records only (numba's threads cannot take nested ones)."""
+def pair_contacts(grains, v, laws, constants, pairs, scratch, acceleration):
+    """``pair_contact`` of every pair of the list at once, in ``scratch.contact_counts``' number
+    of blocks of the list (a few per thread), into ``scratch.pair_code`` and the
+    ``PAIR_VALUES`` columns of ``scratch.pair_values`` (rows of apart pairs are left as they
+    were); each block lists its pairs that touch or were released, in increasing order, from
+    its first pair on in ``scratch.contact_pairs``, and their count in
+    ``scratch.contact_counts``. Each block also gives free fall back to its range of grains
+    listed at the previous evaluation (``fall_where_forced``, into ``acceleration``), before
+    ``account_pairs`` lists this one's. The loop takes arrays and flat records only (numba's
+    threads cannot take nested ones)."""
     first, second, history, held = pairs.first, pairs.second, pairs.history, pairs.held
     table, tangential, rolling = laws.grain_grain, laws.grain_grain_sliders[0], laws.grain_grain_sliders[1]
-    for p in prange(pairs.counts[0]):
+    codes, values, contacts, contact_counts = scratch.pair_code, scratch.pair_values, scratch.contact_pairs, \
+        scratch.contact_counts
+    flags, listed, forced_counts = scratch.forced, scratch.forced_grains, scratch.forced_counts
+    pair_count, n, blocks = pairs.counts[0], grains.radius.shape[0], contact_counts.shape[0]
+    spin, gravity = 3 * n, constants.gravity
+    for block in prange(blocks):
+        b, e = block * n // blocks, (block + 1) * n // blocks
+        fall_where_forced(acceleration[3 * b:3 * e], acceleration[spin + 3 * b:spin + 3 * e] if ROTATION
+                          else acceleration[:0], (flags[b:e], listed[b:e], forced_counts[block:block + 1]), gravity)
+        begin = block * pair_count // blocks
+        pair_block((begin, (block + 1) * pair_count // blocks), grains, v, constants, (first, second, history, held),
+                   (table, tangential, rolling), (codes, values, contacts[begin:], contact_counts[block:block + 1]))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def pair_block(between, grains, v, constants, pairs, laws, rows):
+    """``pair_contacts`` of pairs ``between[0]`` to ``between[1]`` − 1 of the list (``pairs`` =
+    (first, second, history, held), ``laws`` = (table, tangential, rolling)) into ``rows`` = (codes,
+    values, the list of those that touch or were released from the first one on, and its count
+    (1,)). A function of its own: numba's threads cannot take the tuples in their loop (and drop
+    the count when it is returned into an array element in it)."""
+    first, second, history, held = pairs
+    table, tangential, rolling = laws
+    codes, values, listed, count = rows
+    found = 0
+    for p in range(between[0], between[1]):
         code, force, ti, tj, scalars = pair_contact(p, grains, v, constants, first, second, history, held, table,
                                                     tangential, rolling)
         codes[p] = code
@@ -19,79 +50,65 @@ def pair_contacts(grains, v, laws, constants, pairs, codes, values):
                 values[p, 6 + k] = tj[k]
             for k in range(6):
                 values[p, 9 + k] = scalars[k]
+            listed[found] = p
+            found += 1
+    count[0] = found
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def account_pairs(pairs, replica, per_replica, codes, values, out):
-    """``account_pair`` of every pair in the list's order (one thread: the replicas' sums and
-    the largest overlap come out as from the loop over pairs); returns the largest overlap."""
+def account_pairs(pairs, replica, per_replica, scratch, out):
+    """``account_pair`` of every pair that touches or was released (``pair_contacts``' lists), in
+    the list's order (one thread: the replicas' sums and the largest overlap come out as from the
+    loop over pairs); lists the grains of each touching pair (``list_forced``), whose
+    accelerations ``gather_accelerations`` then computes. Returns the largest overlap."""
+    codes, values, contacts, contact_counts = scratch.pair_code, scratch.pair_values, scratch.contact_pairs, \
+        scratch.contact_counts
+    forced = (scratch.forced, scratch.forced_grains, scratch.forced_counts)
+    count, blocks = pairs.counts[0], contact_counts.shape[0]
     worst = 0.0
-    for p in range(pairs.counts[0]):
-        code = codes[p]
-        if code != APART:
-            i, j = pairs.first[p], pairs.second[p]
+    for block in range(blocks):
+        begin = block * count // blocks
+        for p in contacts[begin:begin + contact_counts[block]]:
+            code, i, j = codes[p], pairs.first[p], pairs.second[p]
             scalars = (values[p, 9], values[p, 10], values[p, 11], values[p, 12], values[p, 13], values[p, 14])
             worst = account_pair(per_replica, replica[i], code, scalars, worst, out, i, j)
+            if code == TOUCHING:
+                list_forced(i, forced)
+                list_forced(j, forced)
     return worst
 
 
 @njit(**THREADED)
 def gather_accelerations(pairs, scratch, grains, gravity, acceleration):
-    """Each grain's pair force (N) and pair torque (N m) from the per-pair rows (threads over
-    ranges of grains), each sum in the pair list's order: the forces as the first grain, less
-    those as the second; the torques as the second grain (its partners of lower index, listed
-    earlier), then as the first. So every sum takes its terms in the order the loop over pairs
-    adds them, for any number of threads (``PairIndex``). A grain that may touch a wall
-    (``scratch.near``) gets them in ``scratch.plus`` and ``scratch.torque`` for its wall
-    contacts; the others get their accelerations (m/s², rad/s², flat as ``Grains.position``)
-    into ``acceleration`` at once, as ``grain_accelerations`` computes them (``gather_block``)."""
+    """Each listed grain's pair force (N) and pair torque (N m) from the per-pair rows (threads
+    over ranges of grains), each sum in the pair list's order: the forces as the first grain,
+    less those as the second; the torques as the second grain (its partners of lower index,
+    listed earlier), then as the first. So every sum takes its terms in the order the loop over
+    pairs adds them, for any number of threads (``PairIndex``). The grains are those of touching
+    pairs, as ``account_pairs`` listed them per block; the others' accelerations stay free fall.
+    A grain that may touch a wall (``scratch.near``) gets them in ``scratch.plus`` and
+    ``scratch.torque`` for its wall contacts; the others get their accelerations (m/s², rad/s²,
+    flat as ``Grains.position``) into ``acceleration`` at once, as ``grain_accelerations``
+    computes them (``gather_grain``)."""
     codes, values, near, plus, torque = scratch.pair_code, scratch.pair_values, scratch.near, scratch.plus, scratch.torque
-    flags, listed, counts = scratch.forced, scratch.forced_grains, scratch.forced_counts
-    first, second = pairs.first, pairs.second  # arrays: numba's threads cannot take the records
-    first_start, second_start, by_second = pairs.index
+    listed, counts = scratch.forced_grains, scratch.forced_counts
+    first_start, second_start, by_second = pairs.index  # arrays: numba's threads cannot take the records
     inverse_mass, inverse_inertia = grains.inverse_mass, grains.inverse_inertia
-    n = inverse_mass.shape[0]
-    blocks = scratch.moved.shape[0]  # the drift's blocks: a few per thread
+    n, blocks = inverse_mass.shape[0], counts.shape[0]
+    spin = 3 * n
     for block in prange(blocks):
-        b, e = block * n // blocks, (block + 1) * n // blocks  # views of the range: its loop starts at 0
-        spin = acceleration[3 * (n + b):3 * (n + e)] if ROTATION else acceleration[:0]
-        gather_block((codes, values, first, second, by_second), (b, first_start[b:e + 1], second_start[b:e + 1]),
-                     near[b:e], (plus[3 * b:3 * e], torque[3 * b:3 * e] if ROTATION else torque),
-                     (inverse_mass[b:e], inverse_inertia[b:e] if ROTATION else inverse_inertia), gravity,
-                     (acceleration[3 * b:3 * e], spin), (flags[b:e], listed[b:e], counts[block:block + 1]))
+        b = block * n // blocks
+        gather_block(listed[b:b + counts[block]], b, (codes, values, by_second), (first_start, second_start), near,
+                     (plus, torque), (inverse_mass, inverse_inertia), gravity, (acceleration[:spin], acceleration[spin:]))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def gather_block(rows, starts, near, sums, inverses, gravity, accelerations, forced):
-    """``gather_accelerations`` of a range of grains: ``rows`` = (codes, values, first, second,
-    by_second) of every pair; ``starts`` = (the range's first grain, and its first_start and
-    second_start: one more than its grains); the range's ``near``, ``sums`` (plus, torque),
-    ``inverses`` (1/m, 1/I), ``accelerations`` (linear, angular) and ``forced`` (its grains whose
-    accelerations are not free fall: flags, their list and its count), views from its first grain.
-
-    Every grain first has the accelerations of no pair force (``fall_where_forced``); then
-    ``gather_grain`` sums the pairs of each grain in a touching pair, found from the range's
-    pairs (as the first grain, then as the second), once per touching pair (it writes the same
-    sums each time). Testing every grain instead, a branch taken by a few grains in no pattern,
-    cost most of this pass (at 10⁵ grains, 0.17 listed pairs per grain). A function of its own:
-    numba's threads cannot take sums kept as tuples in their loop, and one call per block costs
-    nothing."""
-    codes, values, first, second, by_second = rows
-    begin, first_start, second_start = starts
-    linear, angular = accelerations
-    fall_where_forced(linear, angular, forced, gravity)
-    pair_rows, index, grains = (codes, values, by_second), (first_start, second_start), near.shape[0]
-    for p in range(first_start[0], first_start[grains]):
-        if codes[p] == TOUCHING:
-            g = first[p] - begin
-            if gather_grain(g, pair_rows, index, near, sums, inverses, gravity, accelerations):
-                list_forced(g, forced)
-    for q in range(second_start[0], second_start[grains]):
-        p = by_second[q]
-        if codes[p] == TOUCHING:
-            g = second[p] - begin
-            if gather_grain(g, pair_rows, index, near, sums, inverses, gravity, accelerations):
-                list_forced(g, forced)
+def gather_block(listed, first, rows, starts, near, sums, inverses, gravity, accelerations):
+    """``gather_grain`` of the grains ``listed`` (indices from grain ``first``) of a block, with
+    ``gather_accelerations``' arrays. A function of its own: numba's threads cannot take sums
+    kept as tuples in their loop, and one call per block costs nothing."""
+    for g in listed:
+        gather_grain(first + g, rows, starts, near, sums, inverses, gravity, accelerations)
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
@@ -116,13 +133,19 @@ def fall_where_forced(linear, angular, forced, gravity):
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def list_forced(g, forced):
-    """Grain g of a range (its index from the range's first grain) has accelerations that are not
-    free fall: listed in ``forced`` (flags, list, count; ``fall_where_forced``) once."""
-    flags, listed, count = forced
+    """Grain g has accelerations that are not free fall: listed once in its block's list of
+    ``forced`` (flags (N,), lists (N,) and their counts (blocks,); ``fall_where_forced``), as its
+    index from the block's first grain."""
+    flags, listed, counts = forced
     if not flags[g]:
         flags[g] = 1
-        listed[count[0]] = g
-        count[0] += 1
+        n, blocks = flags.shape[0], counts.shape[0]
+        block = g * blocks // n  # the block (grains k n // blocks to (k + 1) n // blocks − 1) holding g:
+        while g >= (block + 1) * n // blocks:  # this one or a later one, past empty blocks
+            block += 1
+        begin = block * n // blocks
+        listed[begin + counts[block]] = g - begin
+        counts[block] += 1
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -143,9 +166,8 @@ def free_fall(linear, angular, gravity):
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
-    """Grain g's pair sums, in ``gather_block``'s views (``rows`` = (codes, values, by_second),
-    ``starts`` = (first_start, second_start)): into ``sums`` if it is ``near`` a wall, else as
-    its accelerations; returns whether it wrote them."""
+    """Grain g's pair sums (``rows`` = (codes, values, by_second), ``starts`` = (first_start,
+    second_start)): into ``sums`` if it is ``near`` a wall, else as its accelerations."""
     codes, values, by_second = rows
     first_start, second_start = starts
     plus, torque = sums
@@ -168,13 +190,12 @@ def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
             plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
             if ROTATION:
                 torque[3 * g + k] = spin[k]
-        return False
+        return
     for k in range(3):
         linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
         if ROTATION:
             angular[3 * g + k] = spin[k] * inverse_inertia[g]
     linear[3 * g + 2] -= gravity
-    return True
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
