@@ -139,7 +139,9 @@ class NumbaStepper:
                                    max_overlap=config.run.max_overlap, cutoff=cutoff, skin=neighbours.skin,
                                    axis_limit2=neighbours.axis_limit2, species=len(config.grains.species),
                                    period=np.array(config.cell.periods, dtype=float),
-                                   origin=np.array(config.cell.origin, dtype=float))
+                                   origin=np.array(config.cell.origin, dtype=float),
+                                   fall=np.array([[0.0, 0.0, 0.0 - config.run.gravity] * records.FALL_GRAINS,
+                                                  [0.0] * 3 * records.FALL_GRAINS]))
         state = s.state
         inverse_inertia = 1.0 / state.inertia if state.rotating else np.empty(0)
         slots = [sum(wall.pair == pair for wall in s.walls) * n for _, pair in PAIR_TYPES[1:]]
@@ -170,7 +172,8 @@ class NumbaStepper:
                                np.zeros(threaded, dtype=np.int64), np.zeros(blocks if threaded else 0, dtype=np.int64),
                                *(np.zeros(size, dtype=np.int64) for size in (blocks, n, blocks)),
                                np.zeros(n if threaded else 0, dtype=np.uint8),
-                               *(np.zeros(size if threaded else 0, dtype=np.int64) for size in (n, blocks)))
+                               *(np.zeros(size if threaded else 0, dtype=np.int64) for size in (n, blocks)),
+                               np.zeros((n // records.STASH_SHARE, 12 if state.rotating else 6)))
         # plus, minus and torque: zero between calls
         z_b, u_b, _ = s.driver.motion(0.0)
         self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step

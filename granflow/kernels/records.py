@@ -22,13 +22,20 @@ s N + i for grain i and the type's s-th wall in the cell's order — (walls × N
 whether each of those rows may be nonzero (``held``: 1 from a contact update until the row is
 released; (walls × N,) uint8)."""
 
-Constants = namedtuple("Constants", "dt gravity walls max_overlap cutoff skin axis_limit2 species period origin")
+Constants = namedtuple("Constants", "dt gravity walls max_overlap cutoff skin axis_limit2 species period origin "
+                                     "fall")
 """Run constants: time step (s), gravity (m/s², down), the walls' parameter table (one row per
 wall of the cell, in its order), the overlap bound (share of a radius that stops the run), the
 pair-list cutoff (m: the largest pair's reach 2 r_max + skin; each pair's own is r_i + r_j +
 skin), the skin (m), the squared per-axis displacement (m²) that triggers a pair-list rebuild,
-the number of species S, and the cell's period (m, 0: not periodic) and periodic box origin (m)
-per axis, (3,) each."""
+the number of species S, the cell's period (m, 0: not periodic) and periodic box origin (m)
+per axis, (3,) each, and the accelerations of free fall, (2, 3 ``FALL_GRAINS``): the linear
+(0, 0, 0 − gravity) (m/s²) and the angular (0, 0, 0) (rad/s²) of that many grains in a row, as
+``free_fall`` writes them (the template's ``kick_drift_grains`` reads them instead of the
+acceleration array)."""
+
+FALL_GRAINS = 16
+"""Grains in a row of ``Constants.fall``: the length of the free-fall pass's vectorised runs."""
 
 Laws = namedtuple("Laws", "grain_grain grain_wall grain_base grain_lid grain_grain_sliders grain_wall_sliders "
                            "grain_base_sliders grain_lid_sliders")
@@ -86,7 +93,7 @@ touches the base and its open episode [start (s), grain velocity in (m/s), base 
 (``EPISODE_FIELDS``) and their count (1,)."""
 
 Scratch = namedtuple("Scratch", "velocity acceleration plus minus near torque pair_code pair_values contact_pairs "
-                                 "contact_counts moved near_grains near_counts forced forced_grains forced_counts")
+                                 "contact_counts moved near_grains near_counts forced forced_grains forced_counts stash")
 """Per-call work space: a velocity and an acceleration (flat as ``Grains.position``; Verlet's
 predicted velocity, Gear's velocity and acceleration), the per-grain pair-force sums ``plus``
 and ``minus`` (flat 3N, zero between force evaluations), the near-wall-or-base mask (N,; the
@@ -103,7 +110,14 @@ count per block (blocks,) int64 (``list_near``; the single-thread kernel's count
 kernel call's first force evaluation: ``first_evaluation``); and in the threaded kernel, the
 grains whose accelerations are not free fall: flags (N,) uint8, listed per block from its first
 grain on as indices from it (N,) int64, and their count per block (blocks,) int64 (−1 before a
-call's first evaluation; ``fall_where_forced``; all empty in the single-thread kernel)."""
+call's first evaluation; ``fall_where_forced``; all empty in the single-thread kernel); and rows
+for the positions and velocities (m, m/s), then the rotations and angular velocities (rad,
+rad/s), of the few grains per block whose accelerations are not free fall, (N // ``STASH_SHARE``,
+6 or 12 with rotation) (``kick_drift_grains``; a block whose grains do not fit reads every
+acceleration)."""
+
+STASH_SHARE = 8
+"""``Scratch.stash`` holds one grain in this many."""
 
 OUT_WORST, OUT_KIND, OUT_A, OUT_B = 0, 1, 2, 3
 """Slots of ``Accumulators.out``."""

@@ -118,9 +118,16 @@ def test_the_index_gives_each_grains_pairs_in_pair_order():
 
 @pytest.mark.parametrize("parallel", [False, True], ids=["one thread", "threads"])
 def test_the_near_grains_are_listed_in_increasing_order(parallel):
+    """Every grain's slot written (no previous count, or a dense one) and the sparse pass over
+    runs of grains (a previous count below one in NEAR_RUN) list the same grains."""
     module = kernel(load_config(CONFIGS / "sheikh2015.yaml"), parallel)
-    near = np.random.default_rng(4).random(300) < 0.1
-    listed = np.full(300, -1, dtype=np.int64)
-    count = module.list_near(near, listed, 1000)
-    assert count == near.sum() > 10
-    assert np.array_equal(listed[:count], 1000 + np.flatnonzero(near))
+    rng = np.random.default_rng(4)
+    size = 10 * module.NEAR_RUN + 7  # a last run that is not whole
+    for share in (0.1, 0.003):
+        near = rng.random(size) < share
+        for previous in (-1, 0, size):
+            listed = np.full(size, -1, dtype=np.int64)
+            count = module.list_near(near, listed, 1000, previous)
+            assert count == near.sum() > 0
+            assert np.array_equal(listed[:count], 1000 + np.flatnonzero(near))
+    assert module.list_near(np.zeros(0, dtype=np.bool_), np.zeros(0, dtype=np.int64), 5, 0) == 0

@@ -65,7 +65,7 @@ def forces(t, base_z, base_u, grains, v, laws, constants, pairs, acceleration, s
             - per_replica[r, POWER_SPLIT + 2]
     if not PARALLEL:  # free fall where it is not yet, then the few grains with forces or near a wall, listed
         fall_again(acceleration, scratch, n, constants.gravity)
-        scratch.near_counts[0] = list_near(near, scratch.near_grains, 0)
+        scratch.near_counts[0] = list_near(near, scratch.near_grains, 0, scratch.near_counts[0])
     blocks = scratch.near_counts.shape[0]
     for block in range(blocks):  # the listed grains in increasing order
         listed = block * n // blocks
@@ -266,31 +266,54 @@ def mark_near(grains, touching, base_z, walls, scratch):
     near_grains, near_counts = scratch.near_grains, scratch.near_counts
     for block in prange(blocks):
         near_counts[block] = mark_range(grains, touching, base_z, walls, near, near_grains, block * n // blocks,
-                                        (block + 1) * n // blocks)
+                                        (block + 1) * n // blocks, near_counts[block])
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def mark_range(grains, touching, base_z, walls, near, listed, begin, end):
+def mark_range(grains, touching, base_z, walls, near, listed, begin, end, previous):
     """``mark_near_between`` (the header's) and, with surface sub-models,
     ``mark_wall_histories_between`` of grains ``begin`` to ``end`` − 1 into ``near``; then
-    ``list_near`` of them into ``listed`` from ``begin`` on. Returns how many are near."""
+    ``list_near`` of them into ``listed`` from ``begin`` on (``previous``: its count at the last
+    evaluation). Returns how many are near."""
     mark_near_between(grains.position[3 * begin:3 * end], grains.radius[begin:end], touching[begin:end], base_z,
                       walls, near[begin:end])
     if SURFACE_FRICTION:  # a grain whose wall history must be released
         mark_wall_histories_between(grains, near, begin, end)
-    return list_near(near[begin:end], listed[begin:end], begin)
+    return list_near(near[begin:end], listed[begin:end], begin, previous)
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
-def list_near(near, listed, first):
+def list_near(near, listed, first, previous):
     """The grains of a range whose ``near`` flag is set (views from its first grain, whose index
-    is ``first``), into ``listed`` in increasing order; returns how many. No branch: the force
-    evaluation then visits these few grains instead of testing every grain on one thread."""
-    count = 0
-    for i in range(near.shape[0]):
-        listed[count] = first + i
-        count += near[i]
+    is ``first``), into ``listed`` in increasing order; returns how many. The force evaluation
+    then visits these few grains instead of testing every grain on one thread. No branch per
+    grain: where ``previous`` (the range's count at the last evaluation; < 0: none) was below
+    one in ``NEAR_RUN``, only the runs of that many grains with a flag set are listed (those of
+    a wide bed's base layer at most), else every grain's slot is written."""
+    count, size = 0, near.shape[0]
+    sparse = 0 <= previous and previous * NEAR_RUN < size
+    run = NEAR_RUN if sparse else max(size, 1)
+    for begin in range(0, size, run):
+        marks = near[begin:min(begin + run, size)]
+        if sparse and not any_flag(marks):
+            continue
+        for i in range(marks.shape[0]):
+            listed[count] = first + begin + i
+            count += marks[i]
     return count
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def any_flag(marks):
+    """Whether any of these flags is set, in a loop without an early exit (it vectorises)."""
+    flagged = False
+    for i in range(marks.shape[0]):
+        flagged |= marks[i]
+    return flagged
+
+
+NEAR_RUN = 64
+"""Grains per run of ``list_near``'s sparse pass."""
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

@@ -66,26 +66,96 @@ def kick_drift_count(x, v, a, v_pred, finish, dt, reference, axis_limit2):
     return far
 
 
+@njit(cache=True, error_model="numpy", _nrt=False)
+def kick_drift_grains(linear, angular, reference, axis_limit2, finish, dt, forced, fall, stash):
+    """The velocity-Verlet pass over a range of grains: ``kick_drift_count`` of its positions and
+    ``kick_drift`` of its rotations, ``linear`` and ``angular`` = (x, v, a, v_pred) views of them
+    from its first element (the angular ones empty without rotation), ``reference`` its
+    positions' views at the last pair build; returns how many position elements moved too far.
+
+    ``forced`` = (list, count) names the range's grains whose accelerations may not be free fall
+    (indices from its first grain; count < 0: any grain's). When they fit in ``stash`` (rows of
+    their positions and velocities, then their rotations'), the pass does not read the
+    accelerations: every grain gets free fall's (``fall``, ``fall_kick_drift``), then the listed
+    grains are put back as they were and take theirs, their moved elements counted again. Most
+    grains of a large bed that is not packed fly free between force evaluations, and the pass
+    is bound by memory: one array less to read is a fifth to a third less time, and the same
+    operations give the same numbers."""
+    x, v, a, v_pred = linear
+    spin_x, spin_v, spin_a, spin_pred = angular
+    listed, count = forced
+    if count < 0 or count > stash.shape[0]:
+        far = kick_drift_count(x, v, a, v_pred, finish, dt, reference, axis_limit2)
+        if ROTATION:
+            kick_drift(spin_x, spin_v, spin_a, spin_pred, finish, dt)
+        return far
+    for row in range(count):
+        g = listed[row]
+        for k in range(3):
+            stash[row, k], stash[row, 3 + k] = x[3 * g + k], v[3 * g + k]
+            if ROTATION:
+                stash[row, 6 + k], stash[row, 9 + k] = spin_x[3 * g + k], spin_v[3 * g + k]
+    far = fall_kick_drift(x, v, v_pred, finish, dt, fall[0], reference, axis_limit2)
+    if ROTATION:
+        fall_kick_drift(spin_x, spin_v, spin_pred, finish, dt, fall[1], reference[:0], axis_limit2)
+    for row in range(count):
+        g = listed[row]
+        for k in range(3):
+            e = 3 * g + k
+            d = x[e] - reference[e]  # as fall_kick_drift counted it
+            far -= d * d > axis_limit2
+            x[e], v[e] = stash[row, k], stash[row, 3 + k]
+            far += kick_drift_moved(x, v, a, v_pred, e, finish, dt, reference, axis_limit2)
+            if ROTATION:
+                spin_x[e], spin_v[e] = stash[row, 6 + k], stash[row, 9 + k]
+                spin_x[e] = spin_x[e] + dt * kick(spin_v, spin_a, spin_pred, e, finish, dt)
+    return far
+
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def fall_kick_drift(x, v, v_pred, finish, dt, fall, reference, axis_limit2):
+    """``kick_drift_count`` of these elements (views from a grain's first element) with the
+    accelerations of free fall: ``fall`` is a whole number of grains' (m/s² or rad/s²), read
+    instead of the acceleration array, in runs of its length (loops that vectorise); without a
+    ``reference`` (rotations), ``kick_drift`` and no count."""
+    width, size = fall.shape[0], x.shape[0]
+    counted = reference.shape[0] > 0
+    far = 0
+    for begin in range(0, size, width):
+        end = min(begin + width, size)
+        xs, vs, predicted = x[begin:end], v[begin:end], v_pred[begin:end]
+        if counted:
+            far += kick_drift_count(xs, vs, fall, predicted, finish, dt, reference[begin:end], axis_limit2)
+        else:
+            for e in range(end - begin):
+                xs[e] = xs[e] + dt * kick(vs, fall, predicted, e, finish, dt)
+    return far
+
+
 @njit(**THREADED)
 def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touching):
     """The threaded kernel's pass over the grains (velocity Verlet, accelerations ``a``, the
     predicted velocities into ``scratch.velocity``), in ranges of grains split over the threads:
-    each range's ``kick_drift_count`` of its positions, ``kick_drift`` of its rotations, and
+    each range's ``kick_drift_grains`` (the grains listed at the previous evaluation, in
+    ``scratch.forced_grains``, take their accelerations, the others free fall's), and
     which of its grains may touch a wall (``mark_range``, with the base at ``base_z`` (m), into
     ``scratch.near`` and listed in ``scratch.near_grains``); each range's count of moved elements
     into ``scratch.moved``. Returns their total (an integer: the same for any split)."""
     x, v, v_pred, moved, near = grains.position, grains.velocity, scratch.velocity, scratch.moved, scratch.near
-    near_grains, near_counts = scratch.near_grains, scratch.near_counts
+    near_grains, near_counts, stash = scratch.near_grains, scratch.near_counts, scratch.stash
+    listed, counts, fall = scratch.forced_grains, scratch.forced_counts, constants.fall
     reference, axis_limit2, radius = pairs.reference, constants.axis_limit2, grains.radius
-    n, blocks = radius.shape[0], moved.shape[0]
+    n, blocks, rows = radius.shape[0], moved.shape[0], stash.shape[0]
     for block in prange(blocks):
         begin, end = block * n // blocks, (block + 1) * n // blocks
         b, e = 3 * begin, 3 * end  # views of the range (loops from 0)
-        moved[block] = kick_drift_count(x[b:e], v[b:e], a[b:e], v_pred[b:e], finish, dt, reference[b:e], axis_limit2)
-        if ROTATION:
-            b, e = 3 * (n + begin), 3 * (n + end)
-            kick_drift(x[b:e], v[b:e], a[b:e], v_pred[b:e], finish, dt)
-        near_counts[block] = mark_range(grains, touching, base_z, constants.walls, near, near_grains, begin, end)
+        sb, se = 3 * (n + begin), 3 * (n + end) if ROTATION else 3 * (n + begin)
+        moved[block] = kick_drift_grains((x[b:e], v[b:e], a[b:e], v_pred[b:e]), (x[sb:se], v[sb:se], a[sb:se],
+                                         v_pred[sb:se]), reference[b:e], axis_limit2, finish, dt,
+                                         (listed[begin:end], counts[block]), fall,
+                                         stash[begin * rows // n:end * rows // n])
+        near_counts[block] = mark_range(grains, touching, base_z, constants.walls, near, near_grains, begin, end,
+                                        near_counts[block])
     far = 0
     for block in range(blocks):
         far += moved[block]
@@ -116,10 +186,11 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
         if PARALLEL:  # one pass over the grains, which marks those near a wall too
             far = step_grains(grains, a, finish, dt, motion.position[s], constants, pairs, scratch, log.touching)
-        else:  # one loop: LLVM vectorises it, the count too
-            far = kick_drift_count(x, v, a, v_pred, finish, dt, reference, axis_limit2)
-            if ROTATION:  # the same kicks and drift, no pair-list test
-                kick_drift(x[positions:], v[positions:], a[positions:], v_pred[positions:], finish, dt)
+        else:  # flat loops that LLVM vectorises, the count too; the grains listed at the last evaluation
+            far = kick_drift_grains((x[:positions], v[:positions], a[:positions], v_pred[:positions]),
+                                    (x[positions:], v[positions:], a[positions:], v_pred[positions:]), reference,
+                                    axis_limit2, finish, dt, (scratch.near_grains, scratch.near_counts[0]),
+                                    constants.fall, scratch.stash)
         if not refresh_pairs(x, far > 0, grains, replicas, constants, pairs):
             done = s
             break
