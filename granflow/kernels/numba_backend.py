@@ -166,14 +166,20 @@ class NumbaStepper:
         self.totals = Accumulators(sums=np.zeros((replicas, records.SUM_SPLIT + split)), out=np.zeros(4),
                                    per_replica=np.zeros((replicas, records.POWER_SPLIT + split)))
         width = len(self.grains.position)
-        self.scratch = Scratch(np.empty(width), np.empty(width), np.zeros(3 * n), np.zeros(3 * n),
-                               np.empty(n, dtype=np.bool_), np.zeros(3 * n if state.rotating else 0),
-                               np.zeros(threaded, dtype=np.uint8), np.zeros((threaded, PAIR_VALUES)),
-                               np.zeros(threaded, dtype=np.int64), np.zeros(blocks if threaded else 0, dtype=np.int64),
-                               *(np.zeros(size, dtype=np.int64) for size in (blocks, n, blocks)),
-                               np.zeros(n if threaded else 0, dtype=np.uint8),
-                               *(np.zeros(size if threaded else 0, dtype=np.int64) for size in (n, blocks)),
-                               np.zeros((n // records.STASH_SHARE, 12 if state.rotating else 6)))
+        threaded_blocks = blocks if threaded else 0
+        self.scratch = Scratch(velocity=np.empty(width), acceleration=np.empty(width), plus=np.zeros(3 * n),
+                               minus=np.zeros(3 * n), near=np.empty(n, dtype=np.bool_),
+                               torque=np.zeros(3 * n if state.rotating else 0),
+                               pair_code=np.zeros(threaded, dtype=np.uint8),
+                               pair_values=np.zeros((threaded, PAIR_VALUES)),
+                               contact_pairs=np.zeros(threaded, dtype=np.int64),
+                               contact_counts=np.zeros(threaded_blocks, dtype=np.int64),
+                               moved=np.zeros(blocks, dtype=np.int64), near_grains=np.zeros(n, dtype=np.int64),
+                               near_counts=np.zeros(blocks, dtype=np.int64),
+                               forced=np.zeros(n if threaded else 0, dtype=np.uint8),
+                               forced_grains=np.zeros(n if threaded else 0, dtype=np.int64),
+                               forced_counts=np.zeros(threaded_blocks, dtype=np.int64),
+                               stash=np.zeros((n // records.STASH_SHARE, 12 if state.rotating else 6)))
         # plus, minus and torque: zero between calls
         z_b, u_b, _ = s.driver.motion(0.0)
         self.base_position, self.base_velocity = float(z_b), float(u_b)  # until the first step

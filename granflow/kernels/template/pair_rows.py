@@ -190,12 +190,12 @@ def gather_grain(g, rows, starts, near, sums, inverses, gravity, accelerations):
             plus[3 * g + k] = 0.0 + (own[k] - opposite[k])
             if ROTATION:
                 torque[3 * g + k] = spin[k]
-        return
-    for k in range(3):
-        linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
-        if ROTATION:
-            angular[3 * g + k] = spin[k] * inverse_inertia[g]
-    linear[3 * g + 2] -= gravity
+    else:
+        for k in range(3):
+            linear[3 * g + k] = (0.0 + (own[k] - opposite[k])) * inverse_mass[g]
+            if ROTATION:
+                angular[3 * g + k] = spin[k] * inverse_inertia[g]
+        linear[3 * g + 2] -= gravity
 
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)

@@ -149,7 +149,7 @@ def step_grains(grains, a, finish, dt, base_z, constants, pairs, scratch, touchi
     for block in prange(blocks):
         begin, end = block * n // blocks, (block + 1) * n // blocks
         b, e = 3 * begin, 3 * end  # views of the range (loops from 0)
-        sb, se = 3 * (n + begin), 3 * (n + end) if ROTATION else 3 * (n + begin)
+        sb, se = (3 * (n + begin), 3 * (n + end)) if ROTATION else (0, 0)  # the range's rotations (or none)
         moved[block] = kick_drift_grains((x[b:e], v[b:e], a[b:e], v_pred[b:e]), (x[sb:se], v[sb:se], a[sb:se],
                                          v_pred[sb:se]), reference[b:e], axis_limit2, finish, dt,
                                          (listed[begin:end], counts[block]), fall,
