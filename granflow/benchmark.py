@@ -75,15 +75,8 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
         def agreed(value):
             return value
     for grains in sizes:
-        beds = [bed_simulation(config_path, grains, ["run.settle=0", f"run.backend={backend}", f"run.replicas={replicas}",
-                                                     f"run.threads={count}", *own], radius_ratio) for count in threads]
-        for bed in beds:
-            step_cost(bed, 20, 1)  # the first steps pay one-off costs (imports, compiling, the first pair build)
-        settle = step_cost(beds[-1], 20, 1, started=True)
-        settling = agreed(min(round(0.05 / beds[-1].dt), int(10 * budget / settle)))
-        for bed in beds:  # the same steps: the beds stay the same, whatever their threads
-            bed.advance(settling)
-        steps = agreed(max(10, int(budget / repeats / step_cost(beds[-1], 20, 1, started=True))))
+        beds, steps = settled_beds(config_path, grains, threads, [f"run.backend={backend}", f"run.replicas={replicas}",
+                                                                  *own], radius_ratio, budget, repeats, agreed)
         costs = {count: [] for count in threads}
         for _ in range(repeats):  # alternating: a slower spell of the machine hits every thread count
             for count, bed in zip(threads, beds):
@@ -93,6 +86,24 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
             workers = bed.stepper.ranks if backend == "lammps" else count
             rows.append((grains, replicas, workers, cost * 1e6, 1.0 / cost, grains * replicas / cost))
     return rows
+
+
+def settled_beds(config_path, grains, threads, overrides=(), radius_ratio=None, budget=2.0, blocks=5,
+                 agreed=lambda value: value):
+    """One ``bed_simulation`` of ``grains`` grains per thread count of ``threads`` (``run.threads``),
+    started and settled onto the base together (0.05 s, or what ten ``budget`` s allow): the same
+    steps, so the beds stay the same whatever their threads. Returns (the beds, the steps of a
+    timed block: a ``blocks``-th of ``budget`` s). ``agreed`` makes every MPI rank take rank 0's
+    step counts (``bench_table``)."""
+    beds = [bed_simulation(config_path, grains, ["run.settle=0", *overrides, f"run.threads={count}"], radius_ratio)
+            for count in threads]
+    for bed in beds:
+        step_cost(bed, 20, 1)  # the first steps pay one-off costs (imports, compiling, the first pair build)
+    settle = step_cost(beds[-1], 20, 1, started=True)
+    settling = agreed(min(round(0.05 / beds[-1].dt), int(10 * budget / settle)))
+    for bed in beds:
+        bed.advance(settling)
+    return beds, agreed(max(10, int(budget / blocks / step_cost(beds[-1], 20, 1, started=True))))
 
 
 def format_table(rows, backend):

@@ -256,12 +256,22 @@ def moved_too_far(x, reference, axis_limit2):
 
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def refresh_pairs(x, far, grains, replicas, constants, pairs):
-    """Rebuild the ``PairList`` ``pairs`` if ``far`` (a grain moved too far since the last
-    build) or none was built; returns False when its arrays are too small (``counts[0]`` then
-    holds −(pairs found))."""
-    counts, reference = pairs.counts, pairs.reference
-    if counts[0] >= 0 and not far:
+    """Rebuild the ``PairList`` ``pairs`` (``rebuild_pairs``) if ``far`` (a grain moved too far
+    since the last build) or none was built; returns False when its arrays are too small
+    (``counts[0]`` then holds −(pairs found))."""
+    if pairs.counts[0] >= 0 and not far:
         return True
+    return rebuild_pairs(x, grains, replicas, constants, pairs)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def rebuild_pairs(x, grains, replicas, constants, pairs):
+    """``refresh_pairs``' rebuild of the ``PairList`` ``pairs`` at the positions x (flat, m),
+    keeping the contact histories of the pairs found again. Not inlined: the entry points
+    (``evaluate``, ``run_verlet``, ``run_gear``) share one compiled copy, where inlined it was
+    compiled into each (3–4 s of a frictional kernel's compile time); it runs once in many
+    steps."""
+    counts, reference = pairs.counts, pairs.reference
     kept = max(counts[0], 0)
     if GG_FRICTION:
         keep_pairs(pairs, kept)
