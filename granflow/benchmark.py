@@ -69,11 +69,9 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
     granflow bench --backends lammps``), and the bed runs without diagnostics or checkpoints."""
     rows = []
     own = ["output.checkpoint_interval=null", "diagnostics=[]"] if backend == "lammps" else []
+    agreed = unchanged
     if backend == "lammps":  # every rank takes the steps rank 0 chose from its timings
         from granflow.lammps.library import as_rank_zero as agreed
-    else:
-        def agreed(value):
-            return value
     for grains in sizes:
         beds, steps = settled_beds(config_path, grains, threads, [f"run.backend={backend}", f"run.replicas={replicas}",
                                                                   *own], radius_ratio, budget, repeats, agreed)
@@ -88,8 +86,13 @@ def bench_table(config_path, sizes=(40, 1000, 10000), repeats=5, budget=2.0, bac
     return rows
 
 
+def unchanged(value):
+    """The value a single process agrees on: its own (``settled_beds``' ``agreed``)."""
+    return value
+
+
 def settled_beds(config_path, grains, threads, overrides=(), radius_ratio=None, budget=2.0, blocks=5,
-                 agreed=lambda value: value):
+                 agreed=unchanged):
     """One ``bed_simulation`` of ``grains`` grains per thread count of ``threads`` (``run.threads``),
     started and settled onto the base together (0.05 s, or what ten ``budget`` s allow): the same
     steps, so the beds stay the same whatever their threads. Returns (the beds, the steps of a
