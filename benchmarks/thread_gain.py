@@ -1,7 +1,7 @@
 """The second thread's gain on a large bed, with the machine's cores read beside every timing.
 
-usage: python3 benchmarks/thread_gain.py [GRAINS] [ROUNDS] [FREE] [CONFIG]
-       (default 1e5 grains, 30 rounds, 1.8, configs/sheikh2015_friction.yaml)
+usage: python3 benchmarks/thread_gain.py [GRAINS] [ROUNDS] [CONFIG]
+       (default 1e5 grains, 30 rounds, configs/sheikh2015_friction.yaml)
 
 On a shared virtual machine the second core comes and goes in spells of tens of seconds
 (``granflow.core_scaling``), and a thread count timed in a spell without it measures the host.
@@ -10,8 +10,9 @@ This script times the same settled bed of ``granflow bench``'s kind
 cores (``core_scaling`` with one timing of each count, about 30 ms), times a block of about
 0.4 s of steps on each thread count (their order alternating from round to round) and reads the
 cores again. It prints one line per round (µs per step, the ratio and the two readings), then
-the median ratio over every round and over the rounds whose two readings were both at least
-FREE (the cores free the whole round), with their counts.
+the median ratio over every round and, for each bar of ``BARS``, over the rounds whose two
+readings were both at least the bar (the second core there that much of the round), with their
+counts.
 """
 import statistics
 import sys
@@ -25,26 +26,27 @@ from granflow.errors import InputError
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "sheikh2015_friction.yaml"
 BLOCK = 0.4
 """Seconds per timed block."""
+BARS = (1.3, 1.5, 1.8)
+"""Cores readings from which the rounds are summarised apart (1.8: the cores nearly free)."""
 
 
 def arguments(argv):
-    """(grains, rounds, free, config) from the command line; one line and exit 2 if they are bad."""
+    """(grains, rounds, config) from the command line; one line and exit 2 if they are bad."""
     try:
         grains = int(float(argv[0])) if len(argv) > 0 else 100_000
         rounds = int(argv[1]) if len(argv) > 1 else 30
-        free = float(argv[2]) if len(argv) > 2 else 1.8
     except ValueError:
-        grains = rounds = free = 0
-    config = Path(argv[3]) if len(argv) > 3 else CONFIG
-    if grains < 2 or rounds < 1 or not free > 0 or not config.is_file() or len(argv) > 4:
-        print(f"thread_gain.py: usage: thread_gain.py [GRAINS >= 2] [ROUNDS >= 1] [FREE > 0] [CONFIG file], "
-              f"got {argv}", file=sys.stderr)
+        grains = rounds = 0
+    config = Path(argv[2]) if len(argv) > 2 else CONFIG
+    if grains < 2 or rounds < 1 or not config.is_file() or len(argv) > 3:
+        print(f"thread_gain.py: usage: thread_gain.py [GRAINS >= 2] [ROUNDS >= 1] [CONFIG file], got {argv}",
+              file=sys.stderr)
         sys.exit(2)
-    return grains, rounds, free, config
+    return grains, rounds, config
 
 
 def main(argv):
-    grains, rounds, free, config = arguments(argv)
+    grains, rounds, config = arguments(argv)
     try:
         beds, steps = settled_beds(config, grains, (1, 2), ["run.backend=numba"], budget=BLOCK, blocks=1)
     except InputError as exc:  # a config the benchmark cannot widen, or not a valid one
@@ -52,7 +54,7 @@ def main(argv):
         sys.exit(2)
     print(f"{grains} grains of {config.name}, blocks of {steps} steps")
     print(f"{'round':>5} {'1 thread us':>11} {'2 threads us':>12} {'ratio':>6} {'cores before':>12} {'after':>6}")
-    ratios, free_ratios = [], []
+    ratios, readings = [], []
     for round_ in range(rounds):
         before = core_scaling(2, rounds=1)
         cost = {}
@@ -60,16 +62,14 @@ def main(argv):
             cost[index] = step_cost(beds[index], steps, 1, started=True)
         after = core_scaling(2, rounds=1)
         ratios.append(cost[0] / cost[1])
-        if min(before, after) >= free:
-            free_ratios.append(ratios[-1])
+        readings.append(round(min(before, after), 2))  # as printed
         print(f"{round_:>5} {cost[0] * 1e6:>11.1f} {cost[1] * 1e6:>12.1f} {ratios[-1]:>6.2f} {before:>12.2f} "
               f"{after:>6.2f}", flush=True)
     print(f"median ratio, every round: {statistics.median(ratios):.2f} ({len(ratios)} rounds)")
-    if free_ratios:
-        print(f"median ratio, rounds with the cores free (both readings >= {free}): "
-              f"{statistics.median(free_ratios):.2f} ({len(free_ratios)} rounds)")
-    else:
-        print(f"no round had both readings >= {free}: the cores were shared all along")
+    for bar in BARS:
+        kept = [ratio for ratio, reading in zip(ratios, readings) if reading >= bar]
+        median = f"{statistics.median(kept):.2f}" if kept else "-"
+        print(f"median ratio, rounds with both readings >= {bar}: {median} ({len(kept)} rounds)")
 
 
 if __name__ == "__main__":

@@ -5,12 +5,18 @@ Everything lives under ``$GRANFLOW_CACHE_DIR`` (default ``~/.cache/granflow``); 
 costs only recompilation and recalibration. Keys include a digest of the code that produced an
 entry, so an edited contact law or integrator never reuses a stale result.
 """
+import contextlib
 import functools
 import hashlib
 import inspect
 import json
 import os
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # not on a POSIX system
+    fcntl = None
 
 
 def cache_dir(kind):
@@ -32,6 +38,22 @@ def write_atomically(path, text):
     temporary = path.with_suffix(f".{os.getpid()}.tmp")
     temporary.write_text(text, encoding="utf-8")
     temporary.replace(path)
+
+
+@contextlib.contextmanager
+def exclusive(path):
+    """Hold an exclusive lock on the file ``path`` (created if missing) against other processes
+    (``flock``; released when the block ends or the process dies). Where the system has no
+    ``fcntl`` (not POSIX), the block runs unlocked."""
+    if fcntl is None:
+        yield
+        return
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def cached_float(kind, fields, compute):

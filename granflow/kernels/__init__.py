@@ -34,7 +34,10 @@ def _compiled_stepper(simulation):
     """The compiled stepper: on one thread, the ahead-of-time module when one was built for
     these laws (no numba import), else numba's JIT kernel, from which the ahead-of-time module
     is then built (unless ``$GRANFLOW_AHEAD_OF_TIME`` is 0); on several (``run.threads``), the
-    threaded JIT kernel."""
+    threaded JIT kernel. Processes that want the same JIT kernel at once (a sweep's workers, a
+    test suite on every core) compile it once: the others wait on its lock file, then load it
+    from numba's cache."""
+    from granflow.cache import cache_dir, exclusive
     from granflow.kernels import ahead_of_time
     from granflow.kernels.numba_backend import NumbaStepper, kernel_source, kernel_variants, load_kernels
     from granflow.kernels.threads import resolve_threads
@@ -54,9 +57,10 @@ def _compiled_stepper(simulation):
     from numba.core.errors import NumbaError
 
     try:
-        kernels = load_kernels(source, digest)
-        stepper = NumbaStepper(simulation, kernels, threads)
-        stepper.warm_up()
+        with exclusive(cache_dir("kernels") / f"granflow_kernel_{digest}.{key}.lock"):  # one process compiles it,
+            kernels = load_kernels(source, digest)  # others that want it wait, then load numba's cached copy
+            stepper = NumbaStepper(simulation, kernels, threads)
+            stepper.warm_up()
     except NumbaError as exc:
         models = {model.name for variants in frictions for friction in variants
                   for model in (friction.tangential, friction.rolling) if model is not None}

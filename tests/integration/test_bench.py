@@ -85,10 +85,12 @@ def test_bench_rejects_a_radius_ratio_below_one(capsys):
      "kernel_forms.py: --config: configs/granular_gas.yaml has a box cell"),
     ("kernel_forms.py", ["1e3", "2", "README.md"], "kernel_forms.py: README.md: line 6"),
     ("thread_gain.py", ["1e5", "two"], "thread_gain.py: usage: thread_gain.py [GRAINS >= 2]"),
-    ("thread_gain.py", ["1e5", "3", "-1"], "thread_gain.py: usage: thread_gain.py [GRAINS >= 2]"),
-    ("thread_gain.py", ["1e3", "2", "1.8", "configs/granular_gas.yaml"],
+    ("thread_gain.py", ["1e5", "0"], "thread_gain.py: usage: thread_gain.py [GRAINS >= 2]"),
+    ("thread_gain.py", ["1e3", "2", "configs/granular_gas.yaml"],
      "thread_gain.py: --config: configs/granular_gas.yaml has a box cell"),
-    ("thread_gain.py", ["1e3", "2", "1.8", "no/such.yaml"], "thread_gain.py: usage: thread_gain.py [GRAINS >= 2]"),
+    ("thread_gain.py", ["1e3", "2", "no/such.yaml"], "thread_gain.py: usage: thread_gain.py [GRAINS >= 2]"),
+    ("thread_gain.py", ["1e3", "2", "configs/sheikh2015.yaml", "extra"],
+     "thread_gain.py: usage: thread_gain.py [GRAINS >= 2]"),
 ])
 def test_the_thread_benchmarks_refuse_bad_input_in_one_line(script, arguments, message):
     result = subprocess.run([sys.executable, f"benchmarks/{script}", *arguments], cwd=CONFIGS.parent,
@@ -98,12 +100,12 @@ def test_the_thread_benchmarks_refuse_bad_input_in_one_line(script, arguments, m
 
 def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     """Each round's timings and cores readings, then the median over every round and over the
-    free ones (a bar of 0.01 counts every round as free)."""
+    rounds whose readings reach each bar (as many as it counts)."""
     import numba
 
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("numba can start one thread here")
-    result = subprocess.run([sys.executable, "benchmarks/thread_gain.py", "300", "2", "0.01"], cwd=CONFIGS.parent,
+    result = subprocess.run([sys.executable, "benchmarks/thread_gain.py", "300", "2"], cwd=CONFIGS.parent,
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     lines = result.stdout.strip().splitlines()
@@ -112,7 +114,10 @@ def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     assert [row[0] for row in rounds] == ["0", "1"]
     for row in rounds:
         one, two, ratio = float(row[1]), float(row[2]), float(row[3])
-        assert ratio == pytest.approx(one / two, abs=0.006) and min(float(row[4]), float(row[5])) >= 0.01
+        assert ratio == pytest.approx(one / two, abs=0.006)
     assert lines[4].startswith("median ratio, every round: ") and lines[4].endswith("(2 rounds)")
-    assert lines[5].startswith("median ratio, rounds with the cores free (both readings >= 0.01): ")
-    assert lines[5].endswith("(2 rounds)") and len(lines) == 6
+    readings = [min(float(row[4]), float(row[5])) for row in rounds]
+    for line, bar in zip(lines[5:], (1.3, 1.5, 1.8)):
+        kept = sum(reading >= bar for reading in readings)
+        assert line.startswith(f"median ratio, rounds with both readings >= {bar}: ") and line.endswith(f"({kept} rounds)")
+    assert len(lines) == 8
