@@ -105,11 +105,11 @@ def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
 
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("numba can start one thread here")
-    result = subprocess.run([sys.executable, "benchmarks/thread_gain.py", "300", "2"], cwd=CONFIGS.parent,
-                            capture_output=True, text=True)
+    result = subprocess.run([sys.executable, "benchmarks/thread_gain.py", "300", "2", "configs/sheikh2015.yaml"],
+                            cwd=CONFIGS.parent, capture_output=True, text=True)  # the kernels of the test above
     assert result.returncode == 0, result.stderr
     lines = result.stdout.strip().splitlines()
-    assert lines[0].startswith("300 grains of sheikh2015_friction.yaml, blocks of ")
+    assert lines[0].startswith("300 grains of sheikh2015.yaml, blocks of ")
     rounds = [line.split() for line in lines[2:4]]
     assert [row[0] for row in rounds] == ["0", "1"]
     for row in rounds:
