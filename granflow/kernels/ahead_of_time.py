@@ -29,7 +29,7 @@ import warnings
 from granflow.cache import cache_dir, write_atomically
 from granflow.errors import ConfigError
 
-ENTRY_POINTS = {"verlet": ("evaluate", "run_verlet"), "gear": ("evaluate", "run_gear")}
+ENTRY_POINTS = {"verlet": ("run_verlet",), "gear": ("run_verlet", "run_gear")}
 """The kernel functions an ahead-of-time module exports, per integrator."""
 
 

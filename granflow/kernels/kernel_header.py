@@ -43,8 +43,8 @@ def kernel_header(law_classes, frictions, cell, parallel=False):
              "from granflow.kernels import contact_geometry as _geometry",
              "from granflow.kernels.contact_geometry import TOUCH_MARGIN",
              "from granflow.contact.slider import TINY",
-             "from granflow.kernels.records import (OUT_WORST, OUT_KIND, OUT_A, OUT_B, WORK, DISSIPATED, LID_WORK, "
-             "POWER, ELASTIC, BASE_FORCE, LID_FORCE, SUM_SPLIT, POWER_SPLIT, SPLIT_COLUMNS, PAIR_VALUES)"]
+             "from granflow.kernels.records import (EVALUATION, OUT_WORST, OUT_KIND, OUT_A, OUT_B, WORK, DISSIPATED, "
+             "LID_WORK, POWER, ELASTIC, BASE_FORCE, LID_FORCE, SUM_SPLIT, POWER_SPLIT, SPLIT_COLUMNS, PAIR_VALUES)"]
     lines += [f"{name} = njit(cache=True, inline='always', error_model='numpy')(_geometry.{name})"
               for name in GEOMETRY_FUNCTIONS]
     lines += _friction_header(frictions)

@@ -35,8 +35,8 @@ from granflow.contact import slider
 from granflow.contact.friction import ContactFriction
 from granflow.kernels import contact_geometry, records
 from granflow.kernels.kernel_header import PAIR_TYPES, TEMPLATE, kernel_header
-from granflow.kernels.records import (PAIR_VALUES, Accumulators, BaseMotion, CellList, Constants, EpisodeLog, Grains,
-                                      Laws, PairIndex, PairList, PreviousPairs, Scratch)
+from granflow.kernels.records import (EVALUATION, PAIR_VALUES, Accumulators, BaseMotion, CellList, Constants,
+                                      EpisodeLog, Grains, Laws, PairIndex, PairList, PreviousPairs, Scratch)
 from granflow.kernels.species_variants import friction_tables, friction_variants, history_columns, law_table, law_variants
 from granflow.kernels.template import FRAGMENTS
 from granflow.timestep import step_end_times
@@ -205,8 +205,9 @@ class NumbaStepper:
         log = EpisodeLog(*(array.copy() for array in s.base_log.buffers))
         pairs = self.pairs if not s.state.rotating else _copy_pairs(self.pairs)  # histories do not advance
         self._use_threads()
-        if not self.kernels.evaluate(t, float(z_b), float(u_b), grains, a, self.laws, self.constants, pairs,
-                                     self.totals, log, self.scratch):
+        at = BaseMotion(*(np.array([value], dtype=float) for value in (t, z_b, u_b)))
+        if not self.kernels.run_verlet(EVALUATION, at, grains, a, self.laws, self.constants, pairs, self.totals, log,
+                                       self.scratch):
             self._fail_pairs()
         return a.reshape(-1, 3)
 

@@ -46,6 +46,9 @@ contact of species a, b reads row a S + b; a grain of species a against a wall, 
 
 BaseMotion = namedtuple("BaseMotion", "times position velocity")
 """The base at the end of each step of a kernel call: times (s), height z_b (m), velocity u_b (m/s)."""
+EVALUATION = -1
+"""``run_verlet``'s ``steps`` for one force evaluation and no step (at the ``BaseMotion``'s first
+entry)."""
 
 CellList = namedtuple("CellList", "start order found run_start pair_start block_used bounds dims sorted_x")
 """Scratch of the cell-list pair search: where each cell's grains start among the grains

@@ -12,8 +12,8 @@ the order of ``FRAGMENTS``, into one generated module per combination of laws:
 - ``pair_rows.py``: the threaded kernel's pairs: evaluated at once into per-pair rows, then
   summed per replica and, into the accelerations, per grain in pair order; and the free-fall and
   per-grain accelerations both kernels take;
-- ``stepping.py``: the entry points: ``evaluate`` (one force evaluation) and the fused step
-  loops ``run_verlet`` and ``run_gear``.
+- ``stepping.py``: the entry points: the fused step loops ``run_verlet`` (which also makes the
+  integrators' start evaluation: ``records.EVALUATION``) and ``run_gear``.
 
 The same fragments make the single-thread kernel and the threaded one (the header's
 ``PARALLEL``; ``granflow.kernels.threads``), which differ where a loop runs on numba's threads:

@@ -268,9 +268,8 @@ def refresh_pairs(x, far, grains, replicas, constants, pairs):
 def rebuild_pairs(x, grains, replicas, constants, pairs):
     """``refresh_pairs``' rebuild of the ``PairList`` ``pairs`` at the positions x (flat, m),
     keeping the contact histories of the pairs found again. Not inlined: the entry points
-    (``evaluate``, ``run_verlet``, ``run_gear``) share one compiled copy, where inlined it was
-    compiled into each (3–4 s of a frictional kernel's compile time); it runs once in many
-    steps."""
+    (``run_verlet``, ``run_gear``) share one compiled copy, where inlined it was compiled into
+    each (3–4 s of a frictional kernel's compile time); it runs once in many steps."""
     counts, reference = pairs.counts, pairs.reference
     kept = max(counts[0], 0)
     if GG_FRICTION:

@@ -1,23 +1,6 @@
 # Kernel fragment (see granflow/kernels/template/__init__.py): the entry points.
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def evaluate(t, base_z, base_u, grains, acceleration, laws, constants, pairs, totals, log, scratch):
-    """One force evaluation at ``grains``' positions and velocities and time t (s), with the base
-    at ``base_z`` (m) moving at ``base_u`` (m/s), into ``acceleration`` (the integrators' start),
-    refreshing the pair list as a step would; ``log`` is written to (give a scratch copy to keep
-    it unchanged). Returns False when the pair arrays are too small."""
-    x = grains.position
-    first_evaluation(scratch)
-    if not refresh_pairs(x, moved_too_far(x, pairs.reference, constants.axis_limit2), grains,
-                         totals.per_replica.shape[0], constants, pairs):
-        return False
-    if PARALLEL:  # the threaded force evaluation takes them marked
-        mark_near(grains, log.touching, base_z, constants.walls, scratch)
-    forces(t, base_z, base_u, grains, grains.velocity, laws, constants, pairs, acceleration, scratch, totals, log)
-    return True
-
-
 @njit(cache=True, error_model="numpy", inline="always", _nrt=False)
 def stop_early(totals, constants, log, n):
     """Whether a step loop must return: the overlap bound is exceeded (or NaN) or the episode
@@ -173,6 +156,13 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     Each step's closing half kick is applied in the same pass as the next step's opening kick
     and drift (``kick``: the same operations, in the same order, per element), and the
     displacement since the last pair build is measured in that pass too.
+
+    ``steps`` = ``EVALUATION`` (−1) takes no step: one force evaluation at ``grains``' positions
+    and velocities, at ``motion``'s first time and base, into ``acceleration`` (the integrators'
+    start), refreshing the pair list as a step would; ``log`` is written to (give a scratch copy
+    to keep it unchanged). It returns 1, or 0 when the pair arrays are too small. The evaluation
+    is this loop's, not a function of its own, so that the force evaluation, which numba inlines
+    where it is called, is compiled once per kernel (a third of its compile time).
     """
     x, v, a, v_pred, reference = grains.position, grains.velocity, acceleration, scratch.velocity, pairs.reference
     dt, axis_limit2 = constants.dt, constants.axis_limit2
@@ -180,11 +170,18 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     m, positions = x.shape[0], reference.shape[0]  # m > positions: the rotations follow the positions
     n = grains.radius.shape[0]
     half = 0.5 * dt
-    done = steps
+    evaluation = steps == EVALUATION
+    done = 1 if evaluation else steps
     first_evaluation(scratch)
-    for s in range(steps):
+    for s in range(done):
         finish = half if s > 0 else 0.0  # the previous step's closing kick (v + 0.0 a = v)
-        if PARALLEL:  # one pass over the grains, which marks those near a wall too
+        if evaluation:  # no kick: the force evaluation takes the velocities as they are
+            far = 1 if moved_too_far(x, reference, axis_limit2) else 0
+            for e in range(m):
+                v_pred[e] = v[e]
+            if PARALLEL:  # the threaded force evaluation takes them marked
+                mark_near(grains, log.touching, motion.position[s], constants.walls, scratch)
+        elif PARALLEL:  # one pass over the grains, which marks those near a wall too
             far = step_grains(grains, a, finish, dt, motion.position[s], constants, pairs, scratch, log.touching)
         else:  # flat loops that LLVM vectorises, the count too; the grains listed at the last evaluation
             far = kick_drift_grains((x[:positions], v[:positions], a[:positions], v_pred[:positions]),
@@ -196,6 +193,8 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
             break
         forces(motion.times[s], motion.position[s], motion.velocity[s], grains, v_pred, laws, constants, pairs, a,
                scratch, totals, log)
+        if evaluation:
+            return done
         accumulate(totals, motion.velocity[s], dt)
         if stop_early(totals, constants, log, n):
             done = s + 1
