@@ -158,9 +158,10 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
     displacement since the last pair build is measured in that pass too.
 
     ``steps`` = ``EVALUATION`` (−1) takes no step: one force evaluation at ``grains``' positions
-    and velocities, at ``motion``'s first time and base, into ``acceleration`` (the integrators'
-    start), refreshing the pair list as a step would; ``log`` is written to (give a scratch copy
-    to keep it unchanged). It returns 1, or 0 when the pair arrays are too small. The evaluation
+    and velocities (copied into ``scratch.velocity``, which the force evaluation reads), at
+    ``motion``'s first time and base, into ``acceleration`` (both integrators' start),
+    refreshing the pair list as a step would; ``log`` is written to (give a scratch copy to keep
+    it unchanged). It returns 1, or 0 when the pair arrays are too small. The evaluation
     is this loop's, not a function of its own, so that the force evaluation, which numba inlines
     where it is called, is compiled once per kernel (a third of its compile time).
     """
@@ -209,7 +210,7 @@ def run_verlet(steps, motion, grains, acceleration, laws, constants, pairs, tota
 def run_gear(steps, motion, grains, gear, laws, constants, pairs, totals, log, scratch):
     """Advance ``steps`` Gear predictor–corrector steps on ``gear`` (a
     ``granflow.integrate.gear.GearState``: scaled derivatives, corrector coefficients, Pascal
-    matrix, flush threshold); otherwise as ``run_verlet``."""
+    matrix, flush threshold); otherwise as ``run_verlet``, whose ``EVALUATION`` gives its start."""
     scaled, alpha, pascal, flush_below = gear
     x, v, velocity, a = grains.position, grains.velocity, scratch.velocity, scratch.acceleration
     dt = constants.dt
