@@ -39,7 +39,9 @@ def cell_header(cell, pair_types):
                  f"        contact = _W{k}_contact(px, py, pz, vx, vy, vz, radius, {shift}, {speed}{unpacked})",
                  "    else:",
                  "        contact = (-1.0, 0.0, 0.0, 0.0, 0.0)",
-                 f"    worst = wall_contact(contact, ({kinds[wall.pair]}, {slots[wall.pair]}, {k}, "
+                 # int(): the wall's indices reach wall_contact as integers, not literals, so the walls of
+                 # one pair type and motion share one compiled copy (numba compiles one per literal tuple)
+                 f"    worst = wall_contact(contact, ({kinds[wall.pair]}, int({slots[wall.pair]}), int({k}), "
                  f"{wall.moves_with_base}, {speed}, base_u), i, t, grains, v, laws, constants, scratch, totals, log, "
                  "worst)"]
         slots[wall.pair] += 1

@@ -189,9 +189,10 @@ def wall_contact(contact, wall, i, t, grains, v, laws, constants, scratch, total
     walls of that type and among all, whether it moves with the base, its vertical speed (m/s)
     and the base's (m/s). Adds the force, the torque, the losses and the stored energy, logs the
     base's episodes and a moving lid's force; returns the largest overlap ratio so far
-    (``worst``; ``out`` names its contact). Not inlined by numba: every wall calls one compiled
-    function (inlining it per wall multiplied the compile time by the walls; LLVM still inlines
-    where it pays)."""
+    (``worst``; ``out`` names its contact). Not inlined by numba: the walls of one pair type and
+    motion call one compiled function (kind and ``moves`` are literals, which prune the other
+    kinds' branches; the indices are not: ``cell_header``), where inlining it per wall multiplied
+    the compile time by the walls; LLVM still inlines where it pays."""
     overlap, n0, n1, n2, rate = contact
     kind, slot, k, moves, speed, base_u = wall
     n, r, species, dt = grains.radius.shape[0], grains.replica[i], grains.species[i], constants.dt
