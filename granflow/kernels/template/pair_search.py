@@ -19,7 +19,8 @@ def build_pairs(x, radius, skin, replica, replicas, cutoff, first, second, cells
     sort_by_cell(x, radius, replica, replicas, cutoff, cells, period, origin)
     blocks = cells.block_used.shape[0]
     if not search_cells(cells, skin, period, replicas, blocks) and blocks > 1:
-        search_cells(cells, skin, period, replicas, 1)  # a range's share overflowed: one range, all of it
+        search_cells(cells, skin, period, replicas, int(1))  # a range's share overflowed: one range, all of it
+        # (int(): an integer, not the literal 1, for which numba would compile a second copy)
     return lay_out_pairs(cells, first, second)
 
 
