@@ -99,7 +99,12 @@ def kernel_source(law_classes, frictions, cell, parallel=False):
 
 
 def load_kernels(source, digest):
-    """The generated kernel module (JIT-compiled by numba on first use) of ``kernel_source``."""
+    """The generated kernel module (JIT-compiled by numba on first use) of ``kernel_source``.
+
+    For a threaded module it starts numba's threads first: a function of it loaded from numba's
+    cache starts them itself only if its threaded loops were compiled in the process that
+    compiled the function, not when they came from the cache there, and otherwise calls a
+    null address (numba issue 8578; ``tests/integration/test_kernel_cache.py``)."""
     path = cache_dir("kernels") / f"granflow_kernel_{digest}.py"
     if not path.exists():
         write_atomically(path, source)  # concurrent runs never import a half-written file
@@ -109,6 +114,10 @@ def load_kernels(source, digest):
     module = importlib.util.module_from_spec(spec)
     sys.modules[path.stem] = module  # numba's cache refers to the module by name
     spec.loader.exec_module(module)
+    if module.PARALLEL:
+        import numba
+
+        numba.get_num_threads()  # starts the threads (numba's _launch_threads), once per process
     return module
 
 
