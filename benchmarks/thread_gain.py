@@ -12,7 +12,9 @@ cores (``core_scaling`` with one timing of each count, about 30 ms), times a blo
 cores again. It prints one line per round (µs per step, the ratio and the two readings), then
 the median ratio over every round and, for each bar of ``BARS``, over the rounds whose two
 readings were both at least the bar (the second core there that much of the round), with their
-counts.
+counts, and last the ratio of the fastest block of each thread count: another process can only
+slow a block down, so each count's fastest block is the best estimate of its speed on free
+cores (as ``timeit`` takes the fastest of its repeats), whichever rounds they fell in.
 """
 import statistics
 import sys
@@ -54,12 +56,13 @@ def main(argv):
         sys.exit(2)
     print(f"{grains} grains of {config.name}, blocks of {steps} steps")
     print(f"{'round':>5} {'1 thread us':>11} {'2 threads us':>12} {'ratio':>6} {'cores before':>12} {'after':>6}")
-    ratios, readings = [], []
+    ratios, readings, fastest = [], [], [float("inf"), float("inf")]
     for round_ in range(rounds):
         before = core_scaling(2, rounds=1)
         cost = {}
         for index in ((0, 1) if round_ % 2 == 0 else (1, 0)):
             cost[index] = step_cost(beds[index], steps, 1, started=True)
+            fastest[index] = min(fastest[index], cost[index])
         after = core_scaling(2, rounds=1)
         ratios.append(cost[0] / cost[1])
         readings.append(round(min(before, after), 2))  # as printed
@@ -70,6 +73,8 @@ def main(argv):
         kept = [ratio for ratio, reading in zip(ratios, readings) if reading >= bar]
         median = f"{statistics.median(kept):.2f}" if kept else "-"
         print(f"median ratio, rounds with both readings >= {bar}: {median} ({len(kept)} rounds)")
+    print(f"fastest blocks: 1 thread {fastest[0] * 1e6:.1f} us, 2 threads {fastest[1] * 1e6:.1f} us, "
+          f"ratio {fastest[0] / fastest[1]:.2f}")
 
 
 if __name__ == "__main__":

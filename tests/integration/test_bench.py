@@ -100,7 +100,7 @@ def test_the_thread_benchmarks_refuse_bad_input_in_one_line(script, arguments, m
 
 def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     """Each round's timings and cores readings, then the median over every round and over the
-    rounds whose readings reach each bar (as many as it counts)."""
+    rounds whose readings reach each bar (as many as it counts), then the fastest blocks' ratio."""
     import numba
 
     if numba.config.NUMBA_NUM_THREADS < 2:
@@ -120,4 +120,8 @@ def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     for line, bar in zip(lines[5:], (1.3, 1.5, 1.8)):
         kept = sum(reading >= bar for reading in readings)
         assert line.startswith(f"median ratio, rounds with both readings >= {bar}: ") and line.endswith(f"({kept} rounds)")
-    assert len(lines) == 8
+    fastest = [min(float(row[column]) for row in rounds) for column in (1, 2)]
+    shown, ratio = lines[8].rsplit(", ratio ", 1)
+    assert shown == f"fastest blocks: 1 thread {fastest[0]:.1f} us, 2 threads {fastest[1]:.1f} us"
+    assert float(ratio) == pytest.approx(fastest[0] / fastest[1], abs=0.006)
+    assert len(lines) == 9
