@@ -12,13 +12,17 @@ cores (``core_scaling`` with one timing of each count, about 30 ms), times a blo
 cores again. It prints one line per round (µs per step, the ratio and the two readings), then
 the median ratio over every round and, for each bar of ``BARS``, over the rounds whose two
 readings were both at least the bar (the second core there that much of the round), with their
-counts, and last the ratio of the fastest block of each thread count: another process can only
+counts and, from ``INTERVAL_FROM`` rounds on, the 95% bootstrap interval of that median
+(``scipy.stats.bootstrap``, percentile method, a fixed seed), and last the ratio of the fastest block of each thread count: another process can only
 slow a block down, so each count's fastest block is the best estimate of its speed on free
 cores (as ``timeit`` takes the fastest of its repeats), whichever rounds they fell in.
 """
 import statistics
 import sys
 from pathlib import Path
+
+import numpy as np
+from scipy.stats import bootstrap
 
 from granflow.benchmark import settled_beds, step_cost
 from granflow.cli import closed_pipe_status
@@ -30,6 +34,8 @@ BLOCK = 0.4
 """Seconds per timed block."""
 BARS = (1.3, 1.5, 1.8)
 """Cores readings from which the rounds are summarised apart (1.8: the cores nearly free)."""
+INTERVAL_FROM = 10
+"""Rounds from which a median's bootstrap interval is printed."""
 
 
 def arguments(argv):
@@ -45,6 +51,16 @@ def arguments(argv):
               file=sys.stderr)
         sys.exit(2)
     return grains, rounds, config
+
+
+def interval(ratios):
+    """", 95% interval LOW-HIGH" of the median of ``ratios`` (bootstrap), or "" for fewer than
+    ``INTERVAL_FROM``."""
+    if len(ratios) < INTERVAL_FROM:
+        return ""
+    bounds = bootstrap((np.array(ratios),), np.median, method="percentile",
+                       random_state=np.random.default_rng(0)).confidence_interval
+    return f", 95% interval {bounds.low:.2f}-{bounds.high:.2f}"
 
 
 def main(argv):
@@ -68,11 +84,11 @@ def main(argv):
         readings.append(round(min(before, after), 2))  # as printed
         print(f"{round_:>5} {cost[0] * 1e6:>11.1f} {cost[1] * 1e6:>12.1f} {ratios[-1]:>6.2f} {before:>12.2f} "
               f"{after:>6.2f}", flush=True)
-    print(f"median ratio, every round: {statistics.median(ratios):.2f} ({len(ratios)} rounds)")
+    print(f"median ratio, every round: {statistics.median(ratios):.2f}{interval(ratios)} ({len(ratios)} rounds)")
     for bar in BARS:
         kept = [ratio for ratio, reading in zip(ratios, readings) if reading >= bar]
         median = f"{statistics.median(kept):.2f}" if kept else "-"
-        print(f"median ratio, rounds with both readings >= {bar}: {median} ({len(kept)} rounds)")
+        print(f"median ratio, rounds with both readings >= {bar}: {median}{interval(kept)} ({len(kept)} rounds)")
     print(f"fastest blocks: 1 thread {fastest[0] * 1e6:.1f} us, 2 threads {fastest[1] * 1e6:.1f} us, "
           f"ratio {fastest[0] / fastest[1]:.2f}")
 

@@ -101,10 +101,11 @@ def kernel_source(law_classes, frictions, cell, parallel=False):
 def load_kernels(source, digest):
     """The generated kernel module (JIT-compiled by numba on first use) of ``kernel_source``.
 
-    For a threaded module it starts numba's threads first: a function of it loaded from numba's
-    cache starts them itself only if its threaded loops were compiled in the process that
-    compiled the function, not when they came from the cache there, and otherwise calls a
-    null address (numba issue 8578; ``tests/integration/test_kernel_cache.py``)."""
+    For a threaded module it starts numba's threads before any of its functions runs. A function
+    that numba loads from its cache starts them itself only if its threaded callees were compiled
+    in the process that compiled it; where they had come from the cache there, its cached copy
+    does not, and its threaded loops call a null address (numba issue 8578;
+    ``tests/integration/test_kernel_cache.py``)."""
     path = cache_dir("kernels") / f"granflow_kernel_{digest}.py"
     if not path.exists():
         write_atomically(path, source)  # concurrent runs never import a half-written file

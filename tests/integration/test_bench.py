@@ -2,6 +2,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from granflow.cli import main
@@ -125,3 +126,19 @@ def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     assert shown == f"fastest blocks: 1 thread {fastest[0]:.1f} us, 2 threads {fastest[1]:.1f} us"
     assert float(ratio) == pytest.approx(fastest[0] / fastest[1], abs=0.006)
     assert len(lines) == 9
+
+
+def test_the_thread_gain_interval_brackets_the_median_from_ten_rounds_on():
+    """The bootstrap interval of a median (``thread_gain.interval``): none below ten rounds; from
+    ten on, bounds within the ratios that bracket their median, the same for the same ratios."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("thread_gain", CONFIGS.parent / "benchmarks" / "thread_gain.py")
+    thread_gain = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(thread_gain)
+    ratios = list(np.random.default_rng(4).normal(1.75, 0.3, 40))
+    assert thread_gain.interval(ratios[:9]) == ""
+    text = thread_gain.interval(ratios)
+    assert text.startswith(", 95% interval ") and text == thread_gain.interval(ratios)
+    low, high = (float(bound) for bound in text.removeprefix(", 95% interval ").split("-"))
+    assert min(ratios) <= low < float(np.median(ratios)) < high <= max(ratios)
