@@ -13,9 +13,10 @@ cores again. It prints one line per round (µs per step, the ratio and the two r
 the median ratio over every round and, for each bar of ``BARS``, over the rounds whose two
 readings were both at least the bar (the second core there that much of the round), with their
 counts and, from ``INTERVAL_FROM`` rounds on, the 95% bootstrap interval of that median
-(``scipy.stats.bootstrap``, percentile method, a fixed seed), and last the ratio of the fastest block of each thread count: another process can only
-slow a block down, so each count's fastest block is the best estimate of its speed on free
-cores (as ``timeit`` takes the fastest of its repeats), whichever rounds they fell in.
+(``scipy.stats.bootstrap``, percentile method, a fixed seed), and last the ratio of the fastest
+block of each thread count, whichever rounds they fell in: another process can only slow a block
+down, so each count's fastest block estimates its speed on free cores (as ``timeit`` takes the
+fastest of its repeats), provided the run caught a calm spell for both counts.
 """
 import statistics
 import sys
