@@ -99,6 +99,12 @@ def test_the_thread_benchmarks_refuse_bad_input_in_one_line(script, arguments, m
     assert result.returncode == 2 and result.stderr.startswith(message) and len(result.stderr.splitlines()) == 1
 
 
+def printed_ratio(one, two):
+    """The ratio of two step costs as thread_gain.py prints it (2 decimals), computed from the
+    costs as it prints them (µs, 1 decimal: a relative error of up to 0.05/cost each)."""
+    return pytest.approx(one / two, abs=0.005 + one / two * (0.05 / one + 0.05 / two) + 1e-9)
+
+
 def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     """Each round's timings and cores readings, then the median over every round and over the
     rounds whose readings reach each bar (as many as it counts), then the fastest blocks' ratio."""
@@ -115,7 +121,7 @@ def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     assert [row[0] for row in rounds] == ["0", "1"]
     for row in rounds:
         one, two, ratio = float(row[1]), float(row[2]), float(row[3])
-        assert ratio == pytest.approx(one / two, abs=0.006)
+        assert ratio == printed_ratio(one, two)
     assert lines[4].startswith("median ratio, every round: ") and lines[4].endswith("(2 rounds)")
     readings = [min(float(row[4]), float(row[5])) for row in rounds]
     for line, bar in zip(lines[5:], (1.3, 1.5, 1.8)):
@@ -124,7 +130,7 @@ def test_the_thread_gain_benchmark_prints_a_line_per_round_and_the_medians():
     fastest = [min(float(row[column]) for row in rounds) for column in (1, 2)]
     shown, ratio = lines[8].rsplit(", ratio ", 1)
     assert shown == f"fastest blocks: 1 thread {fastest[0]:.1f} us, 2 threads {fastest[1]:.1f} us"
-    assert float(ratio) == pytest.approx(fastest[0] / fastest[1], abs=0.006)
+    assert float(ratio) == printed_ratio(*fastest)
     assert len(lines) == 9
 
 
